@@ -5,6 +5,7 @@
 /// the CUDA kernel run the same bodies over either memory.
 #include <cstdint>
 
+#include "icedem/core/hd.hpp"
 #include "icedem/particle_fields.hpp"
 
 namespace icedem {
@@ -12,6 +13,14 @@ namespace icedem {
 struct ParticleView {
   int n_owned = 0;  ///< owned particles occupy [0, n_owned)
   int n_total = 0;  ///< owned + ghosts; ghosts occupy [n_owned, n_total)
+  /// Where slot k of particle i is in the bond, contact and neighbour arrays
+  /// (bondSlot, contactSlot, neighborSlot below). 0: particle-major, i*K + k
+  /// (the host store, checkpoints and records: a particle's slots are
+  /// adjacent, which suits a CPU core's cache lines). > 0: slot-major,
+  /// k*slot_stride + i (the CUDA backend, slot_stride = its capacity: the 32
+  /// threads of a warp read slot k of 32 consecutive particles in one
+  /// coalesced request).
+  int slot_stride = 0;
 
 #define ICEDEM_DECLARE(name) double* name = nullptr;
   ICEDEM_PARTICLE_REALS(ICEDEM_DECLARE)
@@ -26,7 +35,7 @@ struct ParticleView {
   int32_t* bond_local = nullptr;       ///< partner's local index per slot, -1 when absent
   int64_t* contact_partner = nullptr;  ///< partner gid per contact slot, -1 empty
 
-  int32_t* nbr = nullptr;        ///< neighbour local indices, i*kMaxNeighbors+k, sorted by gid
+  int32_t* nbr = nullptr;        ///< neighbour local indices (neighborSlot), sorted by gid
   int32_t* nbr_count = nullptr;  ///< neighbours per owned particle
 
   // Per-step outputs of the force kernel, per owned particle.
@@ -44,5 +53,20 @@ struct ParticleView {
   double* yr = nullptr;
   double* zr = nullptr;
 };
+
+/// Index of slot k of particle i in an array of K slots a particle.
+template <int K>
+ICEDEM_HD ICEDEM_INLINE int slotIndex(const ParticleView& p, int i, int k) {
+  return p.slot_stride > 0 ? k * p.slot_stride + i : i * K + k;
+}
+ICEDEM_HD ICEDEM_INLINE int bondSlot(const ParticleView& p, int i, int k) {
+  return slotIndex<kMaxBonds>(p, i, k);
+}
+ICEDEM_HD ICEDEM_INLINE int contactSlot(const ParticleView& p, int i, int k) {
+  return slotIndex<kMaxContacts>(p, i, k);
+}
+ICEDEM_HD ICEDEM_INLINE int neighborSlot(const ParticleView& p, int i, int k) {
+  return slotIndex<kMaxNeighbors>(p, i, k);
+}
 
 }  // namespace icedem

@@ -39,7 +39,12 @@ ICEDEM_HD ICEDEM_INLINE BondState loadBond(const ParticleView& p, int slot) {
   return b;
 }
 
-ICEDEM_HD ICEDEM_INLINE void storeBond(const ParticleView& p, int slot, const BondState& b) {
+/// Writes back the fields of a bond that changed this step. Damage and its
+/// initiation record (damage, dmax, d0, t0, gc) change only while a bond
+/// softens, so an intact elastic bond writes 7 doubles instead of 12: the
+/// same memory afterwards, 40 bytes less traffic a bond (docs/benchmarks.md).
+ICEDEM_HD ICEDEM_INLINE void storeBond(const ParticleView& p, int slot, const BondState& was,
+                                       const BondState& b) {
   p.us_x[slot] = b.us.x;
   p.us_y[slot] = b.us.y;
   p.us_z[slot] = b.us.z;
@@ -47,11 +52,11 @@ ICEDEM_HD ICEDEM_INLINE void storeBond(const ParticleView& p, int slot, const Bo
   p.ts_x[slot] = b.ts.x;
   p.ts_y[slot] = b.ts.y;
   p.ts_z[slot] = b.ts.z;
-  p.damage[slot] = b.damage;
-  p.dmax[slot] = b.dmax;
-  p.d0[slot] = b.d0;
-  p.t0[slot] = b.t0;
-  p.gc[slot] = b.gc;
+  if (b.damage != was.damage) p.damage[slot] = b.damage;
+  if (b.dmax != was.dmax) p.dmax[slot] = b.dmax;
+  if (b.d0 != was.d0) p.d0[slot] = b.d0;
+  if (b.t0 != was.t0) p.t0[slot] = b.t0;
+  if (b.gc != was.gc) p.gc[slot] = b.gc;
 }
 
 /// Geometry and relative motion of a pair in canonical order: n from a to b,
@@ -88,7 +93,7 @@ struct ComputeForces {
 
     // 1. Parallel bonds, in slot order (fixed at lattice build, moves with the particle).
     for (int k = 0; k < kMaxBonds; ++k) {
-      const int slot = i * kMaxBonds + k;
+      const int slot = bondSlot(p, i, k);
       if (p.bond_status[slot] != kBondIntact) continue;
       const int j = p.bond_local[slot];
       if (j < 0) {
@@ -97,12 +102,13 @@ struct ComputeForces {
       }
       const bool i_is_a = gi < p.gid[j];
       const PairKinematics q = i_is_a ? pairKinematics(p, i, j, r) : pairKinematics(p, j, i, r);
-      BondState st = loadBond(p, slot);
+      const BondState was = loadBond(p, slot);
+      BondState st = was;
       const BondLoad L = parallelBond(s.bond, q.n, q.dist, q.v_rel, q.w_rel, st, s.dt);
       const bool broken =
           s.hybrid ? s.hybrid_failure.update(st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s)
                    : s.mohr_coulomb.breaks(L.sigma, L.tau, L.sigma_c);
-      storeBond(p, slot, st);
+      storeBond(p, slot, was, st);
       if (broken) {
         // Instant and irreversible; counted once, by the lower gid.
         p.bond_status[slot] = kBondBroken;
@@ -122,12 +128,11 @@ struct ComputeForces {
     // 2. Contacts, every touching pair (bonded or not), neighbours in gid
     // order. Shear history is looked up by the partner's gid; slots of pairs
     // no longer touching are freed at the end.
-    const int c0 = i * kMaxContacts;
     unsigned seen = 0u;
     double fn_sum = 0.0;
     const int nn = p.nbr_count[i];
     for (int k = 0; k < nn; ++k) {
-      const int j = p.nbr[i * kMaxNeighbors + k];
+      const int j = p.nbr[neighborSlot(p, i, k)];
       const int64_t gj = p.gid[j];
       const bool i_is_a = gi < gj;
       // Cheap rejection first: most listed neighbours do not touch. The test
@@ -140,7 +145,7 @@ struct ComputeForces {
       if (!(overlap > 0.0)) continue;
       int c = -1, free_c = -1;
       for (int m = 0; m < kMaxContacts; ++m) {
-        const int64_t pm = p.contact_partner[c0 + m];
+        const int64_t pm = p.contact_partner[contactSlot(p, i, m)];
         if (pm == gj) {
           c = m;
           break;
@@ -148,7 +153,10 @@ struct ComputeForces {
         if (pm < 0 && free_c < 0) free_c = m;
       }
       Vec3 ds{0.0, 0.0, 0.0};
-      if (c >= 0) ds = {p.cs_x[c0 + c], p.cs_y[c0 + c], p.cs_z[c0 + c]};
+      if (c >= 0) {
+        const int cq = contactSlot(p, i, c);
+        ds = {p.cs_x[cq], p.cs_y[cq], p.cs_z[cq]};
+      }
       const ContactResult cr = linearContact(s.ice_contact, overlap, q.n, r, r, q.v_rel, ds, s.dt);
       if (i_is_a) {
         f += cr.force_a;
@@ -163,19 +171,24 @@ struct ComputeForces {
         ++overflow;  // no slot: the history restarts next step (reported)
         continue;
       }
-      p.contact_partner[c0 + c] = gj;
-      p.cs_x[c0 + c] = ds.x;
-      p.cs_y[c0 + c] = ds.y;
-      p.cs_z[c0 + c] = ds.z;
+      const int cq = contactSlot(p, i, c);
+      p.contact_partner[cq] = gj;
+      p.cs_x[cq] = ds.x;
+      p.cs_y[cq] = ds.y;
+      p.cs_z[cq] = ds.z;
       seen |= (1u << c);
     }
+    // Free the slots of pairs that stopped touching. An empty slot already
+    // holds partner -1 and zero displacement, so only occupied ones are
+    // written (the same memory, 32 bytes less traffic an empty slot).
     for (int m = 0; m < kMaxContacts; ++m) {
-      if (!(seen & (1u << m))) {
-        p.contact_partner[c0 + m] = -1;
-        p.cs_x[c0 + m] = 0.0;
-        p.cs_y[c0 + m] = 0.0;
-        p.cs_z[c0 + m] = 0.0;
-      }
+      if (seen & (1u << m)) continue;
+      const int q = contactSlot(p, i, m);
+      if (p.contact_partner[q] < 0) continue;
+      p.contact_partner[q] = -1;
+      p.cs_x[q] = 0.0;
+      p.cs_y[q] = 0.0;
+      p.cs_z[q] = 0.0;
     }
 
     const Vec3 xi = positionOf(p, i), vi = velocityOf(p, i), wi = spinOf(p, i);

@@ -78,7 +78,6 @@ struct BuildNeighbors {
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
     const int cx = g.axisCell(xi, g.ox, g.nx), cy = g.axisCell(yi, g.oy, g.ny),
               cz = g.axisCell(zi, g.oz, g.nz);
-    int32_t* list = p.nbr + static_cast<int64_t>(i) * kMaxNeighbors;
     int count = 0, over = 0;
     for (int dz = -1; dz <= 1; ++dz) {
       const int z = cz + dz;
@@ -102,11 +101,13 @@ struct BuildNeighbors {
             // Insertion by gid.
             const int64_t gj = p.gid[j];
             int pos = count;
-            while (pos > 0 && p.gid[list[pos - 1]] > gj) {
-              list[pos] = list[pos - 1];
+            while (pos > 0) {
+              const int prev = p.nbr[neighborSlot(p, i, pos - 1)];
+              if (!(p.gid[prev] > gj)) break;
+              p.nbr[neighborSlot(p, i, pos)] = prev;
               --pos;
             }
-            list[pos] = j;
+            p.nbr[neighborSlot(p, i, pos)] = j;
             ++count;
           }
         }
@@ -139,7 +140,7 @@ struct ResolveBondPartners {
   const int32_t* local_of_gid;
   ICEDEM_HD void operator()(int i) const {
     for (int s = 0; s < kMaxBonds; ++s) {
-      const int slot = i * kMaxBonds + s;
+      const int slot = bondSlot(p, i, s);
       const int64_t g = p.bond_partner[slot];
       p.bond_local[slot] = (g >= 0 && p.bond_status[slot] == kBondIntact) ? local_of_gid[g] : -1;
     }

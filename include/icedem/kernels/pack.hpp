@@ -35,14 +35,14 @@ struct PackParticles {
     *w++ = wordFromInt(p.gid[i]);
     *w++ = wordFromInt(p.flags[i]);
     for (int s = 0; s < kMaxBonds; ++s) {
-      const int j = i * kMaxBonds + s;
+      const int j = bondSlot(p, i, s);
       *w++ = wordFromInt(p.bond_partner[j]);
       *w++ = wordFromInt(p.bond_status[j]);
 #define ICEDEM_PUT_SLOT(name) *w++ = p.name[j];
       ICEDEM_BOND_REALS(ICEDEM_PUT_SLOT)
     }
     for (int c = 0; c < kMaxContacts; ++c) {
-      const int j = i * kMaxContacts + c;
+      const int j = contactSlot(p, i, c);
       *w++ = wordFromInt(p.contact_partner[j]);
       ICEDEM_CONTACT_REALS(ICEDEM_PUT_SLOT)
     }
@@ -64,14 +64,14 @@ struct UnpackParticles {
     p.gid[i] = intFromWord(*w++);
     p.flags[i] = static_cast<int32_t>(intFromWord(*w++));
     for (int s = 0; s < kMaxBonds; ++s) {
-      const int j = i * kMaxBonds + s;
+      const int j = bondSlot(p, i, s);
       p.bond_partner[j] = intFromWord(*w++);
       p.bond_status[j] = static_cast<int32_t>(intFromWord(*w++));
 #define ICEDEM_GET_SLOT(name) p.name[j] = *w++;
       ICEDEM_BOND_REALS(ICEDEM_GET_SLOT)
     }
     for (int c = 0; c < kMaxContacts; ++c) {
-      const int j = i * kMaxContacts + c;
+      const int j = contactSlot(p, i, c);
       p.contact_partner[j] = intFromWord(*w++);
       ICEDEM_CONTACT_REALS(ICEDEM_GET_SLOT)
     }
