@@ -153,6 +153,45 @@ struct CellStartsBody {
   }
 };
 
+/// Particle-major (i*per + k: host, records) to slot-major (k*stride + i:
+/// device), item q = i*per + k.
+template <class T>
+struct ToSlotMajorBody {
+  const T* in;
+  T* out;
+  int per, stride;
+  __device__ void operator()(int q) const {
+    const int i = q / per, k = q - i * per;
+    out[k * stride + i] = in[q];
+  }
+};
+
+/// Slot-major to particle-major, item q = i*per + k.
+template <class T>
+struct ToParticleMajorBody {
+  const T* in;
+  T* out;
+  int per, stride;
+  __device__ void operator()(int q) const {
+    const int i = q / per, k = q - i * per;
+    out[q] = in[k * stride + i];
+  }
+};
+
+/// out row k, position m = in row k, position keep[m] (slot-major rows of
+/// `stride`), item q = k*n_keep + m: the stable compaction of migration.
+template <class T>
+struct GatherKeptBody {
+  const T* in;
+  T* out;
+  const int32_t* keep;
+  int n_keep, stride;
+  __device__ void operator()(int q) const {
+    const int k = q / n_keep, m = q - k * n_keep;
+    out[k * stride + m] = in[k * stride + keep[m]];
+  }
+};
+
 struct GatherPileBody {
   ParticleView p;
   const int32_t* idx;
@@ -191,12 +230,16 @@ enum Method {
   kUnpackGhosts,
   kToHost,
   kToDevice,
+  kOwnedX,
+  kPackParticles,
+  kReplaceOwned,
+  kResizeGhosts,
   kMethods
 };
 const char* const kMethodNames[kMethods] = {
-    "kickDrift",    "computeForces",     "kick",           "maxDisplacementSq",
-    "counts",       "pileContributions", "buildNeighbors", "packGhosts",
-    "unpackGhosts", "syncToHost",        "syncToDevice"};
+    "kickDrift",         "computeForces",  "kick",          "maxDisplacementSq", "counts",
+    "pileContributions", "buildNeighbors", "packGhosts",    "unpackGhosts",      "syncToHost",
+    "syncToDevice",      "ownedX",         "packParticles", "replaceOwned",      "resizeGhosts"};
 
 bool envFlag(const char* name) {
   const char* v = std::getenv(name);
@@ -239,9 +282,19 @@ struct ParticleSystemGPU::Device {
   DeviceArray<double> ghost_out, ghost_in;
   PinnedArray<double> ghost_pinned_out, ghost_pinned_in;
 
+  // Rebuild staging: transposes of whole-state copies, migration.
+  DeviceArray<unsigned char> stage;  ///< one array's worth, slot-major <-> particle-major
+  DeviceArray<int32_t> move_idx;     ///< packed or kept local indices
+  DeviceArray<double> records;       ///< migration records on the device
+  PinnedArray<int32_t> move_idx_pinned;
+  PinnedArray<double> records_pinned, x_pinned;
+  std::vector<double> x_host;           ///< ownedX()
+  std::vector<int32_t> nbr_count_host;  ///< neighborCounts(), from the last build
+
   int64_t last_touching = -1;  ///< from counts() since the last computeForces, else -1
 
   double to_host_s = 0, to_device_s = 0, sync_bytes = 0;
+  long long copies_to_host = 0, copies_to_device = 0;
   bool profile = false;
   bool capped_forces = false;  ///< ICEDEM_GPU_FORCE_CAPPED: force kernel at <= 128 registers
   LaunchShape force_shape;     ///< ICEDEM_GPU_FORCE_BLOCK / _BLOCKS_PER_SM / _CARVEOUT
@@ -268,18 +321,69 @@ struct ParticleSystemGPU::Device {
     cap = 0;
   }
 
+  /// Capacity for n_total particles with headroom; slot indices (k*cap + i)
+  /// must stay below 2^31.
+  static size_t capacityFor(int n_total) {
+    const size_t want = static_cast<size_t>(n_total) + static_cast<size_t>(n_total) / 4 + 1024;
+    if (want * static_cast<size_t>(kMaxNeighbors) > 0x7FFFFFFFu)
+      throw std::runtime_error("CUDA backend: " + std::to_string(n_total) +
+                               " particles on one rank exceed the slot index range (about " +
+                               std::to_string(0x7FFFFFFF / kMaxNeighbors / 5 * 4) +
+                               "); run on more ranks");
+    return want;
+  }
+
   /// Mirrors big enough for n_total particles (contents lost on growth, so
   /// only called before a whole-state upload).
   void ensureCapacity(int n_total) {
     if (static_cast<size_t>(n_total) <= cap && cap > 0) return;
     release();
-    const size_t want = static_cast<size_t>(n_total) + static_cast<size_t>(n_total) / 4 + 1024;
+    const size_t want = capacityFor(n_total);
     ParticleStore dummy;
     forEachArray(dummy, v, [&](auto& hv, auto*& dp, int per, bool) {
       using T = typename std::decay_t<decltype(hv)>::value_type;
       ICEDEM_CUDA_CHECK(cudaMalloc(&dp, want * static_cast<size_t>(per) * sizeof(T)));
     });
     cap = want;
+    v.slot_stride = static_cast<int>(cap);
+  }
+
+  /// Mirrors big enough for n_total particles, keeping the current owned
+  /// and ghost rows (migration arrivals, more ghosts).
+  void grow(int n_total) {
+    if (static_cast<size_t>(n_total) <= cap && cap > 0) return;
+    const size_t want = capacityFor(n_total);
+    sync();
+    ParticleStore dummy;
+    forEachArray(dummy, v, [&](auto& hv, auto*& dp, int per, bool owned) {
+      using T = typename std::decay_t<decltype(hv)>::value_type;
+      T* np = nullptr;
+      ICEDEM_CUDA_CHECK(cudaMalloc(&np, want * static_cast<size_t>(per) * sizeof(T)));
+      const size_t rows = static_cast<size_t>(owned ? v.n_owned : v.n_total);
+      if (rows > 0 && dp)
+        ICEDEM_CUDA_CHECK(cudaMemcpy2DAsync(np, want * sizeof(T), dp, cap * sizeof(T),
+                                            rows * sizeof(T), static_cast<size_t>(per),
+                                            cudaMemcpyDeviceToDevice, stream));
+      sync();
+      if (dp) ICEDEM_CUDA_CHECK(cudaFree(dp));
+      dp = np;
+    });
+    cap = want;
+    v.slot_stride = static_cast<int>(cap);
+  }
+
+  /// Host indices to the device (through pinned memory).
+  const int32_t* uploadIndices(const std::vector<int32_t>& idx) {
+    const size_t n = std::max<size_t>(idx.size(), 1);
+    int32_t* pinned = move_idx_pinned.reserve(n);
+    int32_t* dev = move_idx.reserve(n);
+    sync();  // the pinned buffer may still feed an earlier copy
+    if (!idx.empty()) {
+      std::memcpy(pinned, idx.data(), idx.size() * sizeof(int32_t));
+      ICEDEM_CUDA_CHECK(cudaMemcpyAsync(dev, pinned, idx.size() * sizeof(int32_t),
+                                        cudaMemcpyHostToDevice, stream));
+    }
+    return dev;
   }
 
   const int32_t* ghostIndex(const std::vector<int32_t>& idx) {
@@ -383,13 +487,14 @@ bool ParticleSystemGPU::deviceCurrent() const { return m_d->current; }
 double ParticleSystemGPU::lastSyncToHostSeconds() const { return m_d->to_host_s; }
 double ParticleSystemGPU::lastSyncToDeviceSeconds() const { return m_d->to_device_s; }
 double ParticleSystemGPU::lastSyncBytes() const { return m_d->sync_bytes; }
+long long ParticleSystemGPU::copiesToHost() const { return m_d->copies_to_host; }
+long long ParticleSystemGPU::copiesToDevice() const { return m_d->copies_to_device; }
 const char* ParticleSystemGPU::arithmetic() const { return m_d->phys->name; }
 int ParticleSystemGPU::device() const { return m_d->device; }
 const char* ParticleSystemGPU::deviceName() const { return m_d->prop.name; }
 
 void ParticleSystemGPU::syncToDevice() {
   Device& d = *m_d;
-  if (d.current) return;
   Timed timed(d, kToDevice);
   const auto t0 = Clock::now();
   const int no = m_host.nOwned(), nt = m_host.nTotal();
@@ -397,55 +502,169 @@ void ParticleSystemGPU::syncToDevice() {
   double bytes = 0;
   forEachArray(m_host, d.v, [&](auto& hv, auto*& dp, int per, bool owned) {
     using T = typename std::decay_t<decltype(hv)>::value_type;
-    const size_t n = static_cast<size_t>(per) * static_cast<size_t>(owned ? no : nt);
+    const int rows = owned ? no : nt;
+    const size_t n = static_cast<size_t>(per) * static_cast<size_t>(rows);
     if (hv.size() != n)
       throw std::logic_error("ParticleSystemGPU::syncToDevice: a host array has " +
                              std::to_string(hv.size()) + " elements, expected " +
                              std::to_string(n));
-    if (n > 0)
+    bytes += static_cast<double>(n * sizeof(T));
+    if (n == 0) return;
+    if (per == 1) {
       ICEDEM_CUDA_CHECK(
           cudaMemcpyAsync(dp, hv.data(), n * sizeof(T), cudaMemcpyHostToDevice, d.stream));
-    bytes += static_cast<double>(n * sizeof(T));
+      return;
+    }
+    // Slot arrays: particle-major on the host, slot-major on the device.
+    T* st = reinterpret_cast<T*>(d.stage.reserve(n * sizeof(T)));
+    ICEDEM_CUDA_CHECK(
+        cudaMemcpyAsync(st, hv.data(), n * sizeof(T), cudaMemcpyHostToDevice, d.stream));
+    forEachDevice(static_cast<int>(n), ToSlotMajorBody<T>{st, dp, per, d.v.slot_stride}, d.stream);
   });
   d.v.n_owned = no;
   d.v.n_total = nt;
   d.sync();
   d.current = true;
   d.last_touching = -1;
+  ++d.copies_to_device;
   d.to_device_s = secondsSince(t0);
   d.sync_bytes = bytes;
 }
 
 void ParticleSystemGPU::syncToHost() {
   Device& d = *m_d;
-  if (!d.current) return;
+  if (!d.current) return;  // nothing uploaded yet: the host holds the state
   Timed timed(d, kToHost);
   const auto t0 = Clock::now();
   const int no = d.v.n_owned, nt = d.v.n_total;
+  m_host.resize(no, nt);
   double bytes = 0;
   forEachArray(m_host, d.v, [&](auto& hv, auto*& dp, int per, bool owned) {
     using T = typename std::decay_t<decltype(hv)>::value_type;
     const size_t n = static_cast<size_t>(per) * static_cast<size_t>(owned ? no : nt);
     hv.resize(n);
-    if (n > 0)
+    bytes += static_cast<double>(n * sizeof(T));
+    if (n == 0) return;
+    if (per == 1) {
       ICEDEM_CUDA_CHECK(
           cudaMemcpyAsync(hv.data(), dp, n * sizeof(T), cudaMemcpyDeviceToHost, d.stream));
-    bytes += static_cast<double>(n * sizeof(T));
+      return;
+    }
+    T* st = reinterpret_cast<T*>(d.stage.reserve(n * sizeof(T)));
+    forEachDevice(static_cast<int>(n), ToParticleMajorBody<T>{dp, st, per, d.v.slot_stride},
+                  d.stream);
+    ICEDEM_CUDA_CHECK(
+        cudaMemcpyAsync(hv.data(), st, n * sizeof(T), cudaMemcpyDeviceToHost, d.stream));
   });
   d.sync();
-  d.current = false;
+  ++d.copies_to_host;
   d.to_host_s = secondsSince(t0);
   d.sync_bytes = bytes;
 }
 
+void ParticleSystemGPU::ensureDevice() {
+  if (!m_d->current) syncToDevice();
+}
+
+int ParticleSystemGPU::nOwned() { return m_d->current ? m_d->v.n_owned : m_host.nOwned(); }
+int ParticleSystemGPU::nTotal() { return m_d->current ? m_d->v.n_total : m_host.nTotal(); }
+
+const int32_t* ParticleSystemGPU::neighborCounts() {
+  // Before the first build the counts are zero, as in a fresh host store.
+  std::vector<int32_t>& c = m_d->nbr_count_host;
+  const size_t n = static_cast<size_t>(nOwned());
+  if (c.size() != n) c.assign(n, 0);
+  return c.data();
+}
+
+const double* ParticleSystemGPU::ownedX() {
+  ensureDevice();
+  Device& d = *m_d;
+  Timed timed(d, kOwnedX);
+  const size_t n = static_cast<size_t>(d.v.n_owned);
+  d.x_host.resize(n);
+  if (n == 0) return d.x_host.data();
+  double* pinned = d.x_pinned.reserve(n);
+  ICEDEM_CUDA_CHECK(
+      cudaMemcpyAsync(pinned, d.v.x, n * sizeof(double), cudaMemcpyDeviceToHost, d.stream));
+  d.sync();
+  std::memcpy(d.x_host.data(), pinned, n * sizeof(double));
+  return d.x_host.data();
+}
+
+void ParticleSystemGPU::packParticles(const std::vector<int32_t>& idx, std::vector<double>& out) {
+  ensureDevice();
+  Device& d = *m_d;
+  Timed timed(d, kPackParticles);
+  const size_t n = idx.size(), words = n * kParticleRecordWords;
+  out.resize(words);
+  if (n == 0) return;
+  const int32_t* di = d.uploadIndices(idx);
+  double* buf = d.records.reserve(words);
+  forEachDevice(static_cast<int>(n), PackParticles{d.v, di, buf}, d.stream);
+  double* pinned = d.records_pinned.reserve(words);
+  ICEDEM_CUDA_CHECK(
+      cudaMemcpyAsync(pinned, buf, words * sizeof(double), cudaMemcpyDeviceToHost, d.stream));
+  d.sync();
+  std::memcpy(out.data(), pinned, words * sizeof(double));
+}
+
+void ParticleSystemGPU::replaceOwned(const std::vector<int32_t>& keep,
+                                     const std::vector<double>& arrivals) {
+  ensureDevice();
+  Device& d = *m_d;
+  Timed timed(d, kReplaceOwned);
+  const int kept = static_cast<int>(keep.size());
+  bool identity = kept <= d.v.n_owned;
+  for (int k = 0; identity && k < kept; ++k) identity = keep[static_cast<size_t>(k)] == k;
+  if (!identity) {
+    // Stable compaction, array by array through the staging buffer.
+    const int32_t* dk = d.uploadIndices(keep);
+    ParticleStore dummy;
+    forEachArray(dummy, d.v, [&](auto& hv, auto*& dp, int per, bool) {
+      using T = typename std::decay_t<decltype(hv)>::value_type;
+      if (kept == 0) return;
+      T* st = reinterpret_cast<T*>(d.stage.reserve(d.cap * static_cast<size_t>(per) * sizeof(T)));
+      forEachDevice(kept * per, GatherKeptBody<T>{dp, st, dk, kept, d.v.slot_stride}, d.stream);
+      ICEDEM_CUDA_CHECK(cudaMemcpy2DAsync(
+          dp, d.cap * sizeof(T), st, d.cap * sizeof(T), static_cast<size_t>(kept) * sizeof(T),
+          static_cast<size_t>(per), cudaMemcpyDeviceToDevice, d.stream));
+    });
+  }
+  d.v.n_owned = d.v.n_total = kept;
+  const int arriving = static_cast<int>(arrivals.size() / kParticleRecordWords);
+  if (arriving > 0) {
+    d.grow(kept + arriving);
+    const size_t words = arrivals.size();
+    d.sync();  // the pinned buffer may still feed an earlier copy
+    double* pinned = d.records_pinned.reserve(words);
+    std::memcpy(pinned, arrivals.data(), words * sizeof(double));
+    double* buf = d.records.reserve(words);
+    ICEDEM_CUDA_CHECK(
+        cudaMemcpyAsync(buf, pinned, words * sizeof(double), cudaMemcpyHostToDevice, d.stream));
+    forEachDevice(arriving, UnpackParticles{d.v, kept, buf}, d.stream);
+  }
+  d.v.n_owned = d.v.n_total = kept + arriving;
+  d.last_touching = -1;
+  d.sync();
+}
+
+void ParticleSystemGPU::resizeGhosts(int n_ghosts) {
+  ensureDevice();
+  Device& d = *m_d;
+  Timed timed(d, kResizeGhosts);
+  d.grow(d.v.n_owned + n_ghosts);
+  d.v.n_total = d.v.n_owned + n_ghosts;
+}
+
 void ParticleSystemGPU::kickDrift(const StepParams& s, double speed_mid) {
-  syncToDevice();
+  ensureDevice();
   Timed timed(*m_d, kKickDrift);
   m_d->phys->kickDrift(m_d->v, s, speed_mid, m_d->stream);
 }
 
 void ParticleSystemGPU::computeForces(const StepParams& s) {
-  syncToDevice();
+  ensureDevice();
   Timed timed(*m_d, kForces);
   if (m_d->capped_forces)
     m_d->phys->computeForcesCapped(m_d->v, s, m_d->stream);
@@ -455,13 +674,13 @@ void ParticleSystemGPU::computeForces(const StepParams& s) {
 }
 
 void ParticleSystemGPU::kick(const StepParams& s) {
-  syncToDevice();
+  ensureDevice();
   Timed timed(*m_d, kKick);
   m_d->phys->kick(m_d->v, s, m_d->stream);
 }
 
 double ParticleSystemGPU::maxDisplacementSq() {
-  syncToDevice();
+  ensureDevice();
   Device& d = *m_d;
   Timed timed(d, kDisplacement);
   const int n = d.v.n_owned;
@@ -478,7 +697,7 @@ double ParticleSystemGPU::maxDisplacementSq() {
 }
 
 StepCounts ParticleSystemGPU::counts() {
-  syncToDevice();
+  ensureDevice();
   Device& d = *m_d;
   Timed timed(d, kCounts);
   StepCounts c;
@@ -505,7 +724,7 @@ StepCounts ParticleSystemGPU::counts() {
 }
 
 std::vector<PileContribution> ParticleSystemGPU::pileContributions() {
-  syncToDevice();
+  ensureDevice();
   Device& d = *m_d;
   Timed timed(d, kPile);
   std::vector<PileContribution> out;
@@ -540,7 +759,7 @@ std::vector<PileContribution> ParticleSystemGPU::pileContributions() {
 }
 
 int64_t ParticleSystemGPU::buildNeighbors(double cutoff) {
-  syncToDevice();
+  ensureDevice();
   Device& d = *m_d;
   Timed timed(d, kNeighbors);
   ParticleView& v = d.v;
@@ -606,7 +825,8 @@ int64_t ParticleSystemGPU::buildNeighbors(double cutoff) {
     ICEDEM_CUDA_CHECK(
         cudaMemcpyAsync(d.h_sums.p + 4, out, sizeof(int64_t), cudaMemcpyDeviceToHost, d.stream));
     // The Simulation's load balance reads the neighbour counts on the host.
-    ICEDEM_CUDA_CHECK(cudaMemcpyAsync(m_host.nbr_count.data(), v.nbr_count,
+    d.nbr_count_host.resize(static_cast<size_t>(no));
+    ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.nbr_count_host.data(), v.nbr_count,
                                       static_cast<size_t>(no) * sizeof(int32_t),
                                       cudaMemcpyDeviceToHost, d.stream));
     d.sync();
@@ -617,11 +837,8 @@ int64_t ParticleSystemGPU::buildNeighbors(double cutoff) {
 }
 
 void ParticleSystemGPU::packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out) {
+  ensureDevice();
   Device& d = *m_d;
-  if (!d.current) {  // during a rebuild the host is authoritative
-    ParticleSystem::packGhosts(idx, out);
-    return;
-  }
   Timed timed(d, kPackGhosts);
   const size_t n = idx.size(), words = n * kGhostRecordWords;
   out.resize(words);
@@ -637,11 +854,8 @@ void ParticleSystemGPU::packGhosts(const std::vector<int32_t>& idx, std::vector<
 }
 
 void ParticleSystemGPU::unpackGhosts(int first, const std::vector<double>& in) {
+  ensureDevice();
   Device& d = *m_d;
-  if (!d.current) {
-    ParticleSystem::unpackGhosts(first, in);
-    return;
-  }
   Timed timed(d, kUnpackGhosts);
   const int n = static_cast<int>(in.size() / kGhostRecordWords);
   if (n == 0) return;

@@ -7,12 +7,17 @@
 /// behind a pointer to an implementation in particle_system_gpu.cu.
 ///
 /// Where the state is: after construction the host store is authoritative
-/// (the lattice is generated there). The first hot call, or syncToDevice(),
-/// uploads it; from then on the device is authoritative until syncToHost()
-/// copies everything back (rebuilds with migration, checkpoints, snapshots),
-/// after which the host is authoritative again and the next hot call uploads
-/// it. buildNeighbors runs on the device and leaves the device authoritative
-/// (it also copies nbr_count back: the Simulation's load balance reads it).
+/// (the lattice is generated, or a checkpoint read, there). The first call
+/// that needs the device uploads it (syncToDevice); from then on the device
+/// is authoritative for the rest of the run. Rebuilds stay on the device:
+/// the Simulation reads the owned x (ownedX) to decide migration and ghosts,
+/// and only the migrants' records (packParticles / replaceOwned) and the
+/// ghost records cross to the host. syncToHost copies the whole state into
+/// the host store for checkpoints and snapshots without giving up the
+/// device's authority; syncToDevice uploads the host store (after the host
+/// was written). Slot arrays (bonds, contacts, neighbours) are slot-major
+/// on the device (ParticleView::slot_stride) and particle-major on the host;
+/// the whole-state copies transpose them.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -32,6 +37,14 @@ class ParticleSystemGPU : public ParticleSystem {
   void syncToHost() override;
   void syncToDevice() override;
 
+  int nOwned() override;
+  int nTotal() override;
+  const int32_t* neighborCounts() override;
+  const double* ownedX() override;
+  void packParticles(const std::vector<int32_t>& idx, std::vector<double>& out) override;
+  void replaceOwned(const std::vector<int32_t>& keep, const std::vector<double>& arrivals) override;
+  void resizeGhosts(int n_ghosts) override;
+
   void kickDrift(const StepParams& s, double speed_mid) override;
   void computeForces(const StepParams& s) override;
   void kick(const StepParams& s) override;
@@ -42,12 +55,16 @@ class ParticleSystemGPU : public ParticleSystem {
   void packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out) override;
   void unpackGhosts(int first, const std::vector<double>& in) override;
 
-  /// True while the device holds the authoritative state.
+  /// True once the device holds the authoritative state (after the upload).
   bool deviceCurrent() const;
   /// Wall seconds of the last whole-state copy each way [s] and bytes moved.
   double lastSyncToHostSeconds() const;
   double lastSyncToDeviceSeconds() const;
   double lastSyncBytes() const;
+  /// Whole-state copies so far, each way (the upload at the first step
+  /// counts one; rebuilds add none).
+  long long copiesToHost() const;
+  long long copiesToDevice() const;
   /// "exact (--fmad=false)" or "fma (--fmad=true)": the physics kernels in use.
   const char* arithmetic() const;
   /// Device ordinal and name.
@@ -57,6 +74,7 @@ class ParticleSystemGPU : public ParticleSystem {
   struct Device;  ///< the device side (opaque outside particle_system_gpu.cu)
 
  private:
+  void ensureDevice();  ///< uploads the host state if nothing is on the device yet
   std::unique_ptr<Device> m_d;
 };
 

@@ -17,32 +17,6 @@ namespace icedem {
 
 namespace {
 
-/// Moves every state field of particle `from` to index `to` (to < from).
-void copyParticle(ParticleStore& s, int from, int to) {
-  const size_t f = static_cast<size_t>(from), t = static_cast<size_t>(to);
-#define ICEDEM_COPY(name) s.name[t] = s.name[f];
-  ICEDEM_PARTICLE_REALS(ICEDEM_COPY)
-#undef ICEDEM_COPY
-  s.gid[t] = s.gid[f];
-  s.flags[t] = s.flags[f];
-  for (size_t k = 0; k < kMaxBonds; ++k) {
-    const size_t a = f * kMaxBonds + k, b = t * kMaxBonds + k;
-#define ICEDEM_COPY(name) s.name[b] = s.name[a];
-    ICEDEM_BOND_REALS(ICEDEM_COPY)
-#undef ICEDEM_COPY
-    s.bond_partner[b] = s.bond_partner[a];
-    s.bond_status[b] = s.bond_status[a];
-  }
-  for (size_t k = 0; k < kMaxContacts; ++k) {
-    const size_t a = f * kMaxContacts + k, b = t * kMaxContacts + k;
-#define ICEDEM_COPY(name) s.name[b] = s.name[a];
-    ICEDEM_CONTACT_REALS(ICEDEM_COPY)
-#undef ICEDEM_COPY
-    s.contact_partner[b] = s.contact_partner[a];
-  }
-  s.nbr_count[t] = s.nbr_count[f];
-}
-
 const char* modelName(FailureModel m) {
   return m == FailureModel::Hybrid ? "hybrid" : "mohr_coulomb";
 }
@@ -164,16 +138,18 @@ void Simulation::setup() {
 }
 
 void Simulation::rebuild(bool rebalance) {
+  // Everything here goes through the ParticleSystem's rebuild methods, so a
+  // GPU rank moves only migrants and ghost records across PCIe, never its
+  // whole state.
   const double t0 = Communicator::wtime();
-  m_system->syncToHost();
-  ParticleStore& h = m_system->host();
   if (rebalance && m_comm.size() > 1) {
     // Cost of a particle: a constant for its own work plus one per neighbour
     // (pairs dominate the step).
-    std::vector<int32_t> cost(static_cast<size_t>(h.nOwned()));
-    for (int i = 0; i < h.nOwned(); ++i)
-      cost[static_cast<size_t>(i)] = 8 + h.nbr_count[static_cast<size_t>(i)];
-    m_decomp->rebalance(m_comm, h.x.data(), cost.data(), h.nOwned());
+    const int n = m_system->nOwned();
+    const int32_t* nc = m_system->neighborCounts();
+    std::vector<int32_t> cost(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) cost[static_cast<size_t>(i)] = 8 + nc[i];
+    m_decomp->rebalance(m_comm, m_system->ownedX(), cost.data(), n);
     m_last_rebalance = m_step;
   }
   migrate();
@@ -182,9 +158,12 @@ void Simulation::rebuild(bool rebalance) {
   m_overflow_total += m_comm.sumAll(over);
   // Measured balance: neighbours + a constant, per rank.
   int64_t my_cost = 0;
-  for (int i = 0; i < h.nOwned(); ++i) my_cost += 8 + h.nbr_count[static_cast<size_t>(i)];
+  {
+    const int n = m_system->nOwned();
+    const int32_t* nc = m_system->neighborCounts();
+    for (int i = 0; i < n; ++i) my_cost += 8 + nc[i];
+  }
   m_imbalance = SlabDecomposition::imbalance(m_comm, static_cast<double>(my_cost));
-  m_system->syncToDevice();
   m_force_rebuild = false;
   ++m_timers.rebuilds;
   m_timers.rebuild += Communicator::wtime() - t0;
@@ -192,57 +171,42 @@ void Simulation::rebuild(bool rebalance) {
 
 void Simulation::migrate() {
   if (m_comm.size() == 1) return;
-  ParticleStore& h = m_system->host();
-  const int n = h.nOwned(), me = m_comm.rank();
+  const int n = m_system->nOwned(), me = m_comm.rank();
+  const double* x = m_system->ownedX();
   std::vector<std::vector<int32_t>> to(static_cast<size_t>(m_comm.size()));
-  std::vector<int> dest(static_cast<size_t>(n));
+  std::vector<int32_t> keep;
+  keep.reserve(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
-    dest[static_cast<size_t>(i)] = m_decomp->owner(h.x[static_cast<size_t>(i)]);
-    if (dest[static_cast<size_t>(i)] != me)
-      to[static_cast<size_t>(dest[static_cast<size_t>(i)])].push_back(i);
+    const int dest = m_decomp->owner(x[i]);
+    if (dest != me)
+      to[static_cast<size_t>(dest)].push_back(i);
+    else
+      keep.push_back(i);
   }
   std::vector<std::vector<double>> send(static_cast<size_t>(m_comm.size()));
-  int leaving = 0;
-  for (size_t r = 0; r < to.size(); ++r) {
-    if (to[r].empty()) continue;
-    leaving += static_cast<int>(to[r].size());
-    send[r].resize(to[r].size() * kParticleRecordWords);
-    forEachHost(static_cast<int>(to[r].size()),
-                PackParticles{h.view(), to[r].data(), send[r].data()});
-  }
+  for (size_t r = 0; r < to.size(); ++r)
+    if (!to[r].empty()) m_system->packParticles(to[r], send[r]);
   const std::vector<double> recv = m_comm.alltoallv(send);
   const int arriving = static_cast<int>(recv.size() / kParticleRecordWords);
-  int kept = n;
-  if (leaving > 0) {
-    kept = 0;
-    for (int i = 0; i < n; ++i)
-      if (dest[static_cast<size_t>(i)] == me) {
-        if (i != kept) copyParticle(h, i, kept);
-        ++kept;
-      }
-  }
-  h.resize(kept, kept);
-  h.resize(kept + arriving, kept + arriving);
-  if (arriving > 0) forEachHost(arriving, UnpackParticles{h.view(), kept, recv.data()});
+  if (static_cast<int>(keep.size()) < n || arriving > 0) m_system->replaceOwned(keep, recv);
   m_timers.migrated += arriving;
 }
 
 void Simulation::exchangeGhosts() {
-  ParticleStore& h = m_system->host();
-  const int n = h.nOwned(), me = m_comm.rank();
+  const int n = m_system->nOwned(), me = m_comm.rank();
   m_ghost_left.clear();
   m_ghost_right.clear();
-  h.resize(n, n);
+  m_system->resizeGhosts(0);
   if (m_comm.size() == 1) return;
   // A neighbour needs every particle within the ghost width of the cut:
   // what any pair evaluation before the next rebuild can read (cutoff 2r +
   // skin covers contacts and bonds, physics.md §4).
   const double gw = m_model.cutoff;
   const double lo = m_decomp->lo(me), hi = m_decomp->hi(me);
+  const double* x = m_system->ownedX();
   for (int i = 0; i < n; ++i) {
-    const double x = h.x[static_cast<size_t>(i)];
-    if (me > 0 && x < lo + gw) m_ghost_left.push_back(i);
-    if (me + 1 < m_comm.size() && x >= hi - gw) m_ghost_right.push_back(i);
+    if (me > 0 && x[i] < lo + gw) m_ghost_left.push_back(i);
+    if (me + 1 < m_comm.size() && x[i] >= hi - gw) m_ghost_right.push_back(i);
   }
   std::vector<double> sl, sr, rl, rr;
   m_system->packGhosts(m_ghost_left, sl);
@@ -250,14 +214,14 @@ void Simulation::exchangeGhosts() {
   m_comm.neighborExchange(sl, sr, rl, rr);
   m_ghosts_from_left = static_cast<int>(rl.size() / kGhostRecordWords);
   const int nr = static_cast<int>(rr.size() / kGhostRecordWords);
-  h.resize(n, n + m_ghosts_from_left + nr);
+  m_system->resizeGhosts(m_ghosts_from_left + nr);
   m_system->unpackGhosts(n, rl);
   m_system->unpackGhosts(n + m_ghosts_from_left, rr);
 }
 
 void Simulation::updateGhosts() {
   if (m_comm.size() == 1) return;
-  const int n = m_system->host().nOwned();
+  const int n = m_system->nOwned();
   std::vector<double> sl, sr, rl, rr;
   m_system->packGhosts(m_ghost_left, sl);
   m_system->packGhosts(m_ghost_right, sr);

@@ -142,7 +142,7 @@ best_env=()
 if want bench; then
 section "benchmarks on the GPU (double precision): force-kernel launch shapes"
 # NAME:BLOCK:BLOCKS_PER_SM(0 = no cap):CARVEOUT(-1 = driver)
-shapes="${GPU_CHECK_SHAPES:-b128:128:0:-1 b256:256:0:-1 b128g1:128:1:-1 b64g2:64:2:-1 b128g2:128:2:-1 b192g1:192:1:-1 b64g3:64:3:-1 b128g1c0:128:1:0 b256c0:256:0:0}"
+shapes="${GPU_CHECK_SHAPES:-b128:128:0:-1 b256:256:0:-1 b64:64:0:-1 b192g1:192:1:-1 b128g2:128:2:-1}"
 [ "$dry" = 1 ] && shapes="b128:128:0:-1 b128g1:128:1:-1"
 best_ps=0; best_name=""
 for sh in $shapes; do
@@ -158,6 +158,7 @@ done
 note "best launch shape: $best_name (${best_env[*]}), $best_ps particle-steps/s"
 echo "$best_ps" > "$work/ps_bohai_best"
 [ "$dry" != 1 ] && bench bohai_best_fma inputs/bohai_hybrid.toml "$steps" ICEDEM_GPU_FMAD=1
+[ "$dry" != 1 ] && bench bohai_capped inputs/bohai_hybrid.toml "$steps" ICEDEM_GPU_FORCE_CAPPED=1
 bench wind_best inputs/wind_turbine.toml "$steps"
 # Per-method split (each method synchronised at its end, so slightly slower).
 bench bohai_best_profiled inputs/bohai_hybrid.toml "$(( steps / 3 + 1 ))" ICEDEM_GPU_PROFILE=1
@@ -187,15 +188,17 @@ fi
 if want crush; then
 section "Bohai into steady crushing (pile 2 mm away, 0.05 s ramp)"
 ps=$(cat "$work/ps_bohai_best" 2>/dev/null || echo 0)
-# Simulated time that fits in ~80 s at the measured speed (rebuilds and the
-# crushing zone slow it down: take 70 %), 0.12 to 0.4 s.
+# GPU_CHECK_CRUSH_S seconds of wall time (default 130; the budget may cut
+# it). Simulated time that fits in 80 % of it at the measured speed
+# (rebuilds and the crushing zone slow it down: take 60 %), 0.12 to 10 s.
+crush_s="${GPU_CHECK_CRUSH_S:-130}"
 tend=$(env -u LD_LIBRARY_PATH python3 -c "
 ps=float('$ps' or 0); dt=1.292e-5; n=594000
-t = 0.7*80.0*ps/n*dt if ps > 0 else 0.12
-print('%.3f' % max(0.12, min(0.4, t)))" 2>/dev/null || echo 0.12)
+t = 0.6*0.8*$crush_s*ps/n*dt if ps > 0 else 0.12
+print('%.3f' % max(0.12, min(10.0, t)))" 2>/dev/null || echo 0.12)
 [ "$dry" = 1 ] && tend=0.0002
 echo "end time $tend s"
-limit 130 mpirun -np 1 icedem run inputs/bohai_hybrid.toml --backend "$backend" --end-time "$tend" \
+limit "$crush_s" mpirun -np 1 icedem run inputs/bohai_hybrid.toml --backend "$backend" --end-time "$tend" \
   --set pile.gap=0.002 --set ice.ramp_time=0.05 --set output.history_interval=0.001 \
   --set output.snapshot_interval=0 --set output.checkpoint_minutes=0 --out "$work/bohai_crush" 2>&1 | tee "$work/crush.txt"
 rc=${PIPESTATUS[0]}

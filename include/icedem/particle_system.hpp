@@ -32,10 +32,19 @@ class ParticleSystem {
   explicit ParticleSystem(int64_t global_count);
   virtual ~ParticleSystem() = default;
 
-  /// Host state: authoritative on the CPU; on the GPU valid after syncToHost.
+  /// Host state: authoritative on the CPU; on the GPU a copy, valid after
+  /// syncToHost (checkpoints, snapshots) until the next step.
   ParticleStore& host() { return m_host; }
+  /// GPU: copies the device state into host() (the device stays
+  /// authoritative). CPU: nothing to do.
   virtual void syncToHost() {}
+  /// GPU: makes host() the device state (after host() was written: lattice,
+  /// restart, tests). The first step uploads by itself. CPU: nothing to do.
   virtual void syncToDevice() {}
+
+  /// Owned particles [0, nOwned()) and owned + ghosts, wherever the state is.
+  virtual int nOwned() { return m_host.nOwned(); }
+  virtual int nTotal() { return m_host.nTotal(); }
 
   virtual void kickDrift(const StepParams& s, double speed_mid);
   virtual void computeForces(const StepParams& s);
@@ -49,6 +58,26 @@ class ParticleSystem {
   /// After migration and ghost exchange: gid map, bond partners, cell grid
   /// and neighbour lists (cutoff 2r + skin). Returns neighbour overflows.
   virtual int64_t buildNeighbors(double cutoff);
+
+  /// Neighbour counts of the owned particles at the last buildNeighbors, on
+  /// the host (the decomposition's cost; valid until particles move ranks).
+  virtual const int32_t* neighborCounts() { return m_host.nbr_count.data(); }
+
+  // --- Rebuild: migration and ghost exchange, wherever the state lives. The
+  // Simulation decides who goes where (it alone talks MPI); these move the
+  // state, so the GPU never copies its whole state to the host to rebuild.
+
+  /// x of the owned particles, on the host: the slab decomposition's input.
+  virtual const double* ownedX() { return m_host.x.data(); }
+  /// Full migration records (kParticleRecordWords each) of owned particles idx.
+  virtual void packParticles(const std::vector<int32_t>& idx, std::vector<double>& out);
+  /// Keeps the owned particles `keep` (ascending local indices) in that
+  /// order, appends the records `arrivals` as owned particles, drops the
+  /// ghosts. Neighbour lists are invalid until buildNeighbors.
+  virtual void replaceOwned(const std::vector<int32_t>& keep, const std::vector<double>& arrivals);
+  /// Sets the ghost count behind the owned particles (their fields come from
+  /// unpackGhosts).
+  virtual void resizeGhosts(int n_ghosts);
 
   /// Ghost refresh between rebuilds: the fields a pair evaluation reads.
   virtual void packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out);

@@ -106,6 +106,56 @@ int64_t ParticleSystem::buildNeighbors(double cutoff) {
   return over;
 }
 
+namespace {
+
+/// Moves every state field of particle `from` to index `to` (to < from).
+void copyParticle(ParticleStore& s, int from, int to) {
+  const size_t f = static_cast<size_t>(from), t = static_cast<size_t>(to);
+#define ICEDEM_COPY(name) s.name[t] = s.name[f];
+  ICEDEM_PARTICLE_REALS(ICEDEM_COPY)
+#undef ICEDEM_COPY
+  s.gid[t] = s.gid[f];
+  s.flags[t] = s.flags[f];
+  for (size_t k = 0; k < kMaxBonds; ++k) {
+    const size_t a = f * kMaxBonds + k, b = t * kMaxBonds + k;
+#define ICEDEM_COPY(name) s.name[b] = s.name[a];
+    ICEDEM_BOND_REALS(ICEDEM_COPY)
+#undef ICEDEM_COPY
+    s.bond_partner[b] = s.bond_partner[a];
+    s.bond_status[b] = s.bond_status[a];
+  }
+  for (size_t k = 0; k < kMaxContacts; ++k) {
+    const size_t a = f * kMaxContacts + k, b = t * kMaxContacts + k;
+#define ICEDEM_COPY(name) s.name[b] = s.name[a];
+    ICEDEM_CONTACT_REALS(ICEDEM_COPY)
+#undef ICEDEM_COPY
+    s.contact_partner[b] = s.contact_partner[a];
+  }
+  s.nbr_count[t] = s.nbr_count[f];
+}
+
+}  // namespace
+
+void ParticleSystem::packParticles(const std::vector<int32_t>& idx, std::vector<double>& out) {
+  out.resize(idx.size() * kParticleRecordWords);
+  forEachHost(static_cast<int>(idx.size()), PackParticles{m_host.view(), idx.data(), out.data()});
+}
+
+void ParticleSystem::replaceOwned(const std::vector<int32_t>& keep,
+                                  const std::vector<double>& arrivals) {
+  const int kept = static_cast<int>(keep.size());
+  for (int k = 0; k < kept; ++k)
+    if (keep[static_cast<size_t>(k)] != k) copyParticle(m_host, keep[static_cast<size_t>(k)], k);
+  const int arriving = static_cast<int>(arrivals.size() / kParticleRecordWords);
+  m_host.resize(kept, kept);
+  m_host.resize(kept + arriving, kept + arriving);
+  if (arriving > 0) forEachHost(arriving, UnpackParticles{m_host.view(), kept, arrivals.data()});
+}
+
+void ParticleSystem::resizeGhosts(int n_ghosts) {
+  m_host.resize(m_host.nOwned(), m_host.nOwned() + n_ghosts);
+}
+
 void ParticleSystem::packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out) {
   out.resize(idx.size() * kGhostRecordWords);
   forEachHost(static_cast<int>(idx.size()), PackGhosts{m_host.view(), idx.data(), out.data()});

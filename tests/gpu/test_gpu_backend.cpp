@@ -190,9 +190,9 @@ TEST(GpuBackend, WholeStateRoundTripIsExact) {
   ParticleSystemGPU& g = gpuOf(sim);
   EXPECT_TRUE(g.deviceCurrent());
   g.syncToHost();
-  EXPECT_FALSE(g.deviceCurrent());
+  EXPECT_TRUE(g.deviceCurrent());  // a copy for the host; the device stays authoritative
   const ParticleStore before = g.host();
-  g.syncToDevice();
+  g.syncToDevice();  // uploads the host copy (transposed back to slot-major)
   // Poison the host copy: what comes back must come from the device.
   ParticleStore& h = g.host();
   std::fill(h.x.begin(), h.x.end(), -7.0);
@@ -292,7 +292,7 @@ TEST(CpuVsGpu, AgreeBeforeTheFirstBondFails) {
     pile.add(gpu.pile().load().fx, cpu.pile().load().fx);
     if (cpu.sample().pile_contacts > 0) ++touching_steps;
     if (k % 10 == 0 && ok) {
-      gpu.particles().syncToHost();  // the next step uploads it again
+      gpu.particles().syncToHost();  // a copy: the device stays authoritative
       ok = compareStates(gpu.particles().host(), cpu.particles().host(), rel, why);
     }
   }
@@ -369,6 +369,70 @@ TEST(CpuVsGpu, StatisticsAgreeAfterFracture) {
   }
   EXPECT_LE(std::llabs(fg - fc), std::max<int64_t>(5, (3 * fc + 99) / 100)) << "failures";
   EXPECT_LE(std::fabs(mean_g - mean_c), 0.01 * std::fabs(mean_c)) << "mean load";
+}
+
+// Rebuilds on the device: with a rebuild forced every 16 steps and the inner
+// slab cuts moved by an element diameter one way, then the other, particles
+// migrate in both directions at 2 and more ranks, yet no rebuild copies the whole state: only
+// migrant records, ghost records and the owned x cross. The state must still equal the CPU
+// backend's, which does the same migration on the host (bit for bit with
+// --fmad=false: the same bodies, the same stable compaction order).
+TEST(GpuBackend, RebuildsMoveOnlyMigrantsAndGhosts) {
+  ICEDEM_REQUIRE_GPU();
+  const Communicator comm = Communicator::world();
+  // Slabs fixed after setup's cut: the drifting sheet (1 m/s) crosses them.
+  const std::vector<std::string> ov = {"neighbor.rebalance_interval=0"};
+  Simulation cpu(loadCase("tests/cases/tiny.toml", BackendKind::Cpu, ov), comm, quiet());
+  Simulation gpu(loadCase("tests/cases/tiny.toml", BackendKind::Cuda, ov), comm, quiet());
+  cpu.setup();
+  gpu.setup();
+  ParticleSystemGPU& g = gpuOf(gpu);
+  const long long up0 = g.copiesToDevice(), down0 = g.copiesToHost();
+  EXPECT_EQ(up0, 1) << "setup uploads the generated lattice once";
+  const int64_t rebuilds0 = gpu.timers().rebuilds;
+  // 640 steps: past first contact (~590), before the first failure (858 at
+  // the default step), where the GPU matched the CPU bit for bit.
+  const std::vector<double> cuts0 = gpu.decomposition().cuts();
+  const double shift = cpu.config().ice.diameter;
+  for (int k = 1; k <= 640; ++k) {
+    if (k == 100 || k == 400) {  // same cuts on both backends: the same migrants
+      std::vector<double> c = cuts0;
+      for (size_t r = 1; r + 1 < c.size(); ++r) c[r] += k == 100 ? shift : -shift;
+      cpu.decomposition().setCuts(c);
+      gpu.decomposition().setCuts(c);
+    }
+    if (k % 16 == 0) {
+      cpu.requestRebuild();
+      gpu.requestRebuild();
+    }
+    cpu.step();
+    gpu.step();
+  }
+  EXPECT_EQ(g.copiesToDevice(), up0) << "a rebuild uploaded the whole state";
+  EXPECT_EQ(g.copiesToHost(), down0) << "a rebuild downloaded the whole state";
+  EXPECT_GE(gpu.timers().rebuilds - rebuilds0, 40);
+  const int64_t migrated = comm.sumAll(gpu.timers().migrated);
+  EXPECT_EQ(migrated, comm.sumAll(cpu.timers().migrated));
+  if (comm.size() > 1) {
+    EXPECT_GT(migrated, 0) << "the test must migrate particles to mean anything";
+  }
+  ASSERT_EQ(gpu.particles().nOwned(), cpu.particles().nOwned());
+  g.syncToHost();
+  Rel rel[kGroups];
+  std::string why;
+  const bool ok = compareStates(g.host(), cpu.particles().host(), rel, why);
+  EXPECT_TRUE(ok) << why;
+  const std::vector<double> r = combine(rel, ok);
+  // Bit for bit in the emulation; 1e-9 on a GPU (the bound of the test above).
+  const double bound = emulated(gpu) ? 0.0 : 1e-9;
+  for (int q = 0; q < kGroups; ++q) EXPECT_LE(r[static_cast<size_t>(q)], bound) << "group " << q;
+  EXPECT_EQ(gpu.failuresTotal(), cpu.failuresTotal());
+  if (isRoot())
+    std::printf(
+        "[ gpu      ] %lld rebuilds, %lld particles migrated, no whole-state copy; "
+        "largest relative difference to the CPU %.3g\n",
+        static_cast<long long>(gpu.timers().rebuilds - rebuilds0), static_cast<long long>(migrated),
+        *std::max_element(r.begin(), r.end()));
 }
 
 // The Bohai case (594,000 particles) on one GPU: setup, the whole-state
