@@ -281,6 +281,7 @@ struct ParticleSystemGPU::Device {
   int ghost_next = 0;
   DeviceArray<double> ghost_out, ghost_in;
   PinnedArray<double> ghost_pinned_out, ghost_pinned_in;
+  DeviceArray<double> ghost_side_out[2], ghost_side_in[2];  ///< CUDA-aware MPI, per side
 
   // Rebuild staging: transposes of whole-state copies, migration.
   DeviceArray<unsigned char> stage;  ///< one array's worth, slot-major <-> particle-major
@@ -869,6 +870,46 @@ void ParticleSystemGPU::unpackGhosts(int first, const std::vector<double>& in) {
   ICEDEM_CUDA_CHECK(
       cudaMemcpyAsync(buf, pinned, words * sizeof(double), cudaMemcpyHostToDevice, d.stream));
   forEachDevice(n, UnpackGhosts{d.v, first, buf}, d.stream);
+}
+
+bool ParticleSystemGPU::deviceMemoryIsHostMemory() const {
+#ifdef ICEDEM_FAKE_CUDA
+  return true;
+#else
+  return false;
+#endif
+}
+
+const double* ParticleSystemGPU::packGhostsInPlace(int side, const std::vector<int32_t>& idx) {
+  ensureDevice();
+  Device& d = *m_d;
+  Timed timed(d, kPackGhosts);
+  const size_t n = idx.size(), words = std::max<size_t>(n * kGhostRecordWords, 1);
+  double* buf = d.ghost_side_out[side & 1].reserve(words);
+  if (n > 0) {
+    const int32_t* di = d.ghostIndex(idx);
+    forEachDevice(static_cast<int>(n), PackGhosts{d.v, di, buf}, d.stream);
+  }
+  d.sync();  // MPI reads the buffer outside the stream
+  return buf;
+}
+
+double* ParticleSystemGPU::ghostReceiveBuffer(int side, int n) {
+  Device& d = *m_d;
+  const size_t words = std::max<size_t>(static_cast<size_t>(n) * kGhostRecordWords, 1);
+  d.sync();  // the buffer may still feed the previous unpack
+  return d.ghost_side_in[side & 1].reserve(words);
+}
+
+void ParticleSystemGPU::unpackGhostsInPlace(int side, int first, int n) {
+  ensureDevice();
+  Device& d = *m_d;
+  Timed timed(d, kUnpackGhosts);
+  if (n == 0) return;
+  if (first < d.v.n_owned || first + n > d.v.n_total)
+    throw std::logic_error(
+        "ParticleSystemGPU::unpackGhostsInPlace: records outside the ghost range");
+  forEachDevice(n, UnpackGhosts{d.v, first, d.ghost_side_in[side & 1].p}, d.stream);
 }
 
 int gpuDeviceCount() {

@@ -54,6 +54,11 @@ class ParticleSystemGPU : public ParticleSystem {
   int64_t buildNeighbors(double cutoff) override;
   void packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out) override;
   void unpackGhosts(int first, const std::vector<double>& in) override;
+  bool hasDeviceState() const override { return true; }
+  bool deviceMemoryIsHostMemory() const override;
+  const double* packGhostsInPlace(int side, const std::vector<int32_t>& idx) override;
+  double* ghostReceiveBuffer(int side, int n) override;
+  void unpackGhostsInPlace(int side, int first, int n) override;
 
   /// True once the device holds the authoritative state (after the upload).
   bool deviceCurrent() const;

@@ -225,6 +225,10 @@ const KeyDesc kKeys[] = {
   {"run", "backend", Kind::Backend, Rule::Any, "a backend", "",
    "compute backend: \"cpu\" or \"cuda\"", "the CPU backend always exists",
    ICEDEM_FIELD(run.backend)},
+  {"run", "cuda_aware_mpi", Kind::Bool, Rule::Any, "a boolean", "",
+   "cuda backend: hand device buffers to MPI for the per-step ghost refresh (needs a "
+   "CUDA-aware MPI); false: stage them through pinned host memory",
+   "staging works with any MPI", ICEDEM_FIELD(run.cuda_aware_mpi)},
 };
 // clang-format on
 #undef ICEDEM_FIELD

@@ -40,6 +40,17 @@ Simulation::Simulation(const Config& c, const Communicator& comm, RunOptions opt
   m_decomp = std::make_unique<SlabDecomposition>(m_comm.size(), m_lattice.xMin(), m_lattice.xMax(),
                                                  m_model.cutoff);
   m_system = makeParticleSystem(m_config, m_lattice.count(), m_comm);
+  if (c.run.cuda_aware_mpi) {
+    if (!m_system->hasDeviceState())
+      throw std::runtime_error(
+          "run.cuda_aware_mpi = true needs run.backend = \"cuda\" (the CPU backend's buffers are "
+          "host memory already); set run.cuda_aware_mpi = false");
+    if (!Communicator::cudaAware() && !m_system->deviceMemoryIsHostMemory())
+      throw std::runtime_error(
+          "run.cuda_aware_mpi = true: this MPI library does not accept CUDA device buffers "
+          "(MPIX_Query_cuda_support() is not 1); set run.cuda_aware_mpi = false (ghosts are "
+          "then staged through pinned host memory) or run with a CUDA-aware MPI");
+  }
   const double gap = c.pile.gap >= 0.0 ? c.pile.gap : c.ice.diameter;
   const double axis_x = m_lattice.xMax() + m_model.radius + gap + m_model.pile_radius;
   const double axis_y = c.pile.y >= 0.0 ? c.pile.y : m_lattice.yCentre();
@@ -222,6 +233,20 @@ void Simulation::exchangeGhosts() {
 void Simulation::updateGhosts() {
   if (m_comm.size() == 1) return;
   const int n = m_system->nOwned();
+  if (m_config.run.cuda_aware_mpi) {
+    // Device buffers straight to MPI; the counts are the rebuild's.
+    const int nl = m_ghosts_from_left, nr = m_system->nTotal() - n - m_ghosts_from_left;
+    const double* sl = m_system->packGhostsInPlace(0, m_ghost_left);
+    const double* sr = m_system->packGhostsInPlace(1, m_ghost_right);
+    double* rl = m_system->ghostReceiveBuffer(0, nl);
+    double* rr = m_system->ghostReceiveBuffer(1, nr);
+    const int w = kGhostRecordWords;
+    m_comm.neighborExchange(sl, static_cast<int>(m_ghost_left.size()) * w, sr,
+                            static_cast<int>(m_ghost_right.size()) * w, rl, nl * w, rr, nr * w);
+    m_system->unpackGhostsInPlace(0, n, nl);
+    m_system->unpackGhostsInPlace(1, n + nl, nr);
+    return;
+  }
   std::vector<double> sl, sr, rl, rr;
   m_system->packGhosts(m_ghost_left, sl);
   m_system->packGhosts(m_ghost_right, sr);

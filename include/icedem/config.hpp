@@ -112,6 +112,7 @@ struct OutputConfig {
 
 struct RunConfig {
   BackendKind backend = BackendKind::Cpu;  ///< run.backend "cpu" | "cuda"
+  bool cuda_aware_mpi = false;  ///< run.cuda_aware_mpi: ghost refresh from device buffers
 };
 
 struct Config {

@@ -83,6 +83,24 @@ class ParticleSystem {
   virtual void packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out);
   virtual void unpackGhosts(int first, const std::vector<double>& in);
 
+  // --- Ghost refresh in place, for a CUDA-aware MPI (run.cuda_aware_mpi):
+  // the buffers stay where the state is and MPI reads and writes them.
+  // Side 0 is the left neighbour, 1 the right. The CPU backend has no
+  // device: these return nullptr and the staged methods above are used.
+
+  /// True when the state lives in device memory.
+  virtual bool hasDeviceState() const { return false; }
+  /// True when that device memory is ordinary host memory (the CUDA
+  /// emulation of the tests), so any MPI may read it.
+  virtual bool deviceMemoryIsHostMemory() const { return false; }
+  /// Packs the ghost records of idx for `side` into its device buffer and
+  /// returns it, complete (the stream is synchronised).
+  virtual const double* packGhostsInPlace(int side, const std::vector<int32_t>& idx);
+  /// The device buffer that receives n ghost records from `side`.
+  virtual double* ghostReceiveBuffer(int side, int n);
+  /// Unpacks the n records of ghostReceiveBuffer(side) into ghosts from `first`.
+  virtual void unpackGhostsInPlace(int side, int first, int n);
+
  protected:
   ParticleStore m_host;
   int64_t m_global_count;

@@ -1,6 +1,9 @@
 #include "icedem/comm/communicator.hpp"
 
 #include <mpi.h>
+#if __has_include(<mpi-ext.h>)
+#include <mpi-ext.h>  // Open MPI: MPIX_Query_cuda_support
+#endif
 
 #include <cstdlib>
 
@@ -173,6 +176,33 @@ void Communicator::neighborExchange(const std::vector<double>& to_left,
   MPI_Isend(to_right.data(), static_cast<int>(to_right.size()), MPI_DOUBLE, right, 13,
             MPI_COMM_WORLD, &req[3]);
   MPI_Waitall(4, req, MPI_STATUSES_IGNORE);
+}
+
+void Communicator::neighborExchange(const double* to_left, int n_to_left, const double* to_right,
+                                    int n_to_right, double* from_left, int n_from_left,
+                                    double* from_right, int n_from_right) const {
+  const int left = m_rank > 0 ? m_rank - 1 : MPI_PROC_NULL;
+  const int right = m_rank + 1 < m_size ? m_rank + 1 : MPI_PROC_NULL;
+  MPI_Request req[4];
+  MPI_Irecv(from_left, left == MPI_PROC_NULL ? 0 : n_from_left, MPI_DOUBLE, left, 15,
+            MPI_COMM_WORLD, &req[0]);
+  MPI_Irecv(from_right, right == MPI_PROC_NULL ? 0 : n_from_right, MPI_DOUBLE, right, 16,
+            MPI_COMM_WORLD, &req[1]);
+  MPI_Isend(to_left, left == MPI_PROC_NULL ? 0 : n_to_left, MPI_DOUBLE, left, 16, MPI_COMM_WORLD,
+            &req[2]);
+  MPI_Isend(to_right, right == MPI_PROC_NULL ? 0 : n_to_right, MPI_DOUBLE, right, 15,
+            MPI_COMM_WORLD, &req[3]);
+  MPI_Waitall(4, req, MPI_STATUSES_IGNORE);
+}
+
+bool Communicator::cudaAware() {
+#if defined(MPIX_CUDA_AWARE_SUPPORT)
+  // The compile-time macro says what the headers were built with; the call
+  // what the library loaded at run time supports.
+  return MPIX_Query_cuda_support() == 1;
+#else
+  return false;
+#endif
 }
 
 void Communicator::abort(int code) const {

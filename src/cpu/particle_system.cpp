@@ -161,6 +161,12 @@ void ParticleSystem::packGhosts(const std::vector<int32_t>& idx, std::vector<dou
   forEachHost(static_cast<int>(idx.size()), PackGhosts{m_host.view(), idx.data(), out.data()});
 }
 
+const double* ParticleSystem::packGhostsInPlace(int, const std::vector<int32_t>&) {
+  return nullptr;
+}
+double* ParticleSystem::ghostReceiveBuffer(int, int) { return nullptr; }
+void ParticleSystem::unpackGhostsInPlace(int, int, int) {}
+
 void ParticleSystem::unpackGhosts(int first, const std::vector<double>& in) {
   const int n = static_cast<int>(in.size() / kGhostRecordWords);
   forEachHost(n, UnpackGhosts{m_host.view(), first, in.data()});

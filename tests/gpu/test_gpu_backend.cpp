@@ -435,6 +435,56 @@ TEST(GpuBackend, RebuildsMoveOnlyMigrantsAndGhosts) {
         *std::max_element(r.begin(), r.end()));
 }
 
+// run.cuda_aware_mpi: the per-step ghost refresh hands device buffers to
+// MPI. Where MPI cannot take them (a GPU with a non-CUDA-aware MPI, as on
+// the lent machine) the run must refuse at once with the key and the fix;
+// where it can (the emulation: its device memory is host memory) the
+// history must be bit for bit the staged one's, since the same records
+// arrive by either path. Meaningful at 2+ ranks (1 rank has no ghosts).
+TEST(GpuBackend, GhostRefreshThroughDeviceBuffers) {
+  ICEDEM_REQUIRE_GPU();
+  const Communicator comm = Communicator::world();
+  const std::vector<std::string> aware = {"run.cuda_aware_mpi=true"};
+  try {
+    Simulation cpu(loadCase("tests/cases/tiny.toml", BackendKind::Cpu, aware), comm, quiet());
+    ADD_FAILURE() << "the CPU backend accepted run.cuda_aware_mpi = true";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("run.cuda_aware_mpi"), std::string::npos) << e.what();
+  }
+  std::unique_ptr<Simulation> inplace;
+  try {
+    inplace = std::make_unique<Simulation>(
+        loadCase("tests/cases/tiny.toml", BackendKind::Cuda, aware), comm, quiet());
+  } catch (const std::runtime_error& e) {
+    EXPECT_FALSE(Communicator::cudaAware()) << e.what();
+    EXPECT_NE(std::string(e.what()).find("set run.cuda_aware_mpi = false"), std::string::npos)
+        << e.what();
+    if (isRoot())
+      std::printf("[ gpu      ] MPI is not CUDA-aware: refused with \"%s\"\n", e.what());
+    return;
+  }
+  Simulation staged(loadCase("tests/cases/tiny.toml", BackendKind::Cuda), comm, quiet());
+  inplace->setup();
+  staged.setup();
+  for (int k = 0; k < 700; ++k) {  // past first contact
+    inplace->step();
+    staged.step();
+  }
+  EXPECT_EQ(inplace->failuresTotal(), staged.failuresTotal());
+  EXPECT_EQ(inplace->pile().load().fx, staged.pile().load().fx);
+  inplace->particles().syncToHost();
+  staged.particles().syncToHost();
+  Rel rel[kGroups];
+  std::string why;
+  const bool ok = compareStates(inplace->particles().host(), staged.particles().host(), rel, why);
+  EXPECT_TRUE(ok) << why;
+  const std::vector<double> r = combine(rel, ok);
+  for (int q = 0; q < kGroups; ++q) EXPECT_EQ(r[static_cast<size_t>(q)], 0.0) << "group " << q;
+  if (isRoot())
+    std::printf("[ gpu      ] ghosts through device buffers (%d ranks): same state as staged\n",
+                comm.size());
+}
+
 // The Bohai case (594,000 particles) on one GPU: setup, the whole-state
 // copies that a rebuild with migration costs in this first version, a
 // forced rebuild, and CPU-vs-GPU forces after a few steps. Large: runs only

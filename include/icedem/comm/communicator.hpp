@@ -55,6 +55,15 @@ class Communicator {
   /// without neighbour sends and receives nothing.
   void neighborExchange(const std::vector<double>& to_left, const std::vector<double>& to_right,
                         std::vector<double>& from_left, std::vector<double>& from_right) const;
+  /// The same with counts known on both sides (the per-step ghost refresh)
+  /// and raw buffers, which may be device memory when the MPI library is
+  /// CUDA-aware (cudaAware()).
+  void neighborExchange(const double* to_left, int n_to_left, const double* to_right,
+                        int n_to_right, double* from_left, int n_from_left, double* from_right,
+                        int n_from_right) const;
+  /// True when this MPI library says it accepts CUDA device buffers
+  /// (Open MPI's MPIX_Query_cuda_support; false where it cannot tell).
+  static bool cudaAware();
   /// Ends every rank at once (an error on one rank must never hang the others).
   [[noreturn]] void abort(int code) const;
   /// Seconds from a fixed point (MPI_Wtime).
