@@ -26,23 +26,33 @@ ICEDEM_HD ICEDEM_INLINE Vec3 spinOf(const ParticleView& p, int i) {
   return {p.wx[i], p.wy[i], p.wz[i]};
 }
 
+/// Loads a bond's state. Before damage initiation (d0 <= 0) the damage is
+/// 0 and t0, gc and dmax are not read by either failure model before they
+/// are written (HybridFractureFailure::update; Mohr-Coulomb reads none), so
+/// they are not loaded: 32 bytes less a bond for every undamaged bond.
 ICEDEM_HD ICEDEM_INLINE BondState loadBond(const ParticleView& p, int slot) {
   BondState b;
   b.us = {p.us_x[slot], p.us_y[slot], p.us_z[slot]};
   b.tn = p.tn[slot];
   b.ts = {p.ts_x[slot], p.ts_y[slot], p.ts_z[slot]};
-  b.damage = p.damage[slot];
-  b.dmax = p.dmax[slot];
   b.d0 = p.d0[slot];
-  b.t0 = p.t0[slot];
-  b.gc = p.gc[slot];
+  if (b.d0 > 0.0) {
+    b.damage = p.damage[slot];
+    b.dmax = p.dmax[slot];
+    b.t0 = p.t0[slot];
+    b.gc = p.gc[slot];
+  } else {
+    b.damage = b.dmax = b.t0 = b.gc = 0.0;
+  }
   return b;
 }
 
-/// Writes back the fields of a bond that changed this step. Damage and its
-/// initiation record (damage, dmax, d0, t0, gc) change only while a bond
-/// softens, so an intact elastic bond writes 7 doubles instead of 12: the
-/// same memory afterwards, 40 bytes less traffic a bond (docs/benchmarks.md).
+/// Writes back what changed of a bond loaded as `was` (loadBond). The
+/// damage record (damage, dmax, d0, t0, gc) changes only while a bond
+/// softens, so an elastic bond writes 7 doubles instead of 12. Memory ends
+/// as if all 12 were written: an undamaged record that stays zero is not
+/// written (memory holds those zeros, or values no model reads before
+/// writing them), one that changes is written whole.
 ICEDEM_HD ICEDEM_INLINE void storeBond(const ParticleView& p, int slot, const BondState& was,
                                        const BondState& b) {
   p.us_x[slot] = b.us.x;
@@ -52,11 +62,19 @@ ICEDEM_HD ICEDEM_INLINE void storeBond(const ParticleView& p, int slot, const Bo
   p.ts_x[slot] = b.ts.x;
   p.ts_y[slot] = b.ts.y;
   p.ts_z[slot] = b.ts.z;
-  if (b.damage != was.damage) p.damage[slot] = b.damage;
-  if (b.dmax != was.dmax) p.dmax[slot] = b.dmax;
-  if (b.d0 != was.d0) p.d0[slot] = b.d0;
-  if (b.t0 != was.t0) p.t0[slot] = b.t0;
-  if (b.gc != was.gc) p.gc[slot] = b.gc;
+  if (was.d0 > 0.0) {
+    if (b.damage != was.damage) p.damage[slot] = b.damage;
+    if (b.dmax != was.dmax) p.dmax[slot] = b.dmax;
+    if (b.d0 != was.d0) p.d0[slot] = b.d0;
+    if (b.t0 != was.t0) p.t0[slot] = b.t0;
+    if (b.gc != was.gc) p.gc[slot] = b.gc;
+  } else if (b.d0 != 0.0 || b.damage != 0.0 || b.dmax != 0.0 || b.t0 != 0.0 || b.gc != 0.0) {
+    p.damage[slot] = b.damage;
+    p.dmax[slot] = b.dmax;
+    p.d0[slot] = b.d0;
+    p.t0[slot] = b.t0;
+    p.gc[slot] = b.gc;
+  }
 }
 
 /// Geometry and relative motion of a pair in canonical order: n from a to b,
