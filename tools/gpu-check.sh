@@ -189,13 +189,14 @@ if want crush; then
 section "Bohai into steady crushing (pile 2 mm away, 0.05 s ramp)"
 ps=$(cat "$work/ps_bohai_best" 2>/dev/null || echo 0)
 # GPU_CHECK_CRUSH_S seconds of wall time (default 130; the budget may cut
-# it). Simulated time that fits in 80 % of it at the measured speed
+# it); GPU_CHECK_CRUSH_END sets the simulated end time outright. Simulated time that fits in 80 % of it at the measured speed
 # (rebuilds and the crushing zone slow it down: take 60 %), 0.12 to 10 s.
 crush_s="${GPU_CHECK_CRUSH_S:-130}"
 tend=$(env -u LD_LIBRARY_PATH python3 -c "
 ps=float('$ps' or 0); dt=1.292e-5; n=594000
 t = 0.6*0.8*$crush_s*ps/n*dt if ps > 0 else 0.12
 print('%.3f' % max(0.12, min(10.0, t)))" 2>/dev/null || echo 0.12)
+[ -n "${GPU_CHECK_CRUSH_END:-}" ] && tend="$GPU_CHECK_CRUSH_END"  # simulated seconds, when known
 [ "$dry" = 1 ] && tend=0.0002
 echo "end time $tend s"
 limit "$crush_s" mpirun -np 1 icedem run inputs/bohai_hybrid.toml --backend "$backend" --end-time "$tend" \

@@ -143,6 +143,7 @@ uint64_t configHash(const Config& c) {
   n.time.end_time = 0.0;
   n.output = OutputConfig{};
   n.run.backend = BackendKind::Cpu;
+  n.run.cuda_aware_mpi = false;
   return fnv1a64(toTomlString(n));
 }
 
