@@ -49,7 +49,10 @@ cd "$here"
 OUT="${OUT:-/tmp/gpu-check-out}"
 mkdir -p "$OUT"
 work="${GPU_CHECK_WORK:-/tmp/gpu-check-work}"
-rm -rf "$work"; mkdir -p "$work"
+# GPU_CHECK_KEEP_WORK=1 keeps an earlier call's work folder (part crushmore
+# restarts the crushing run from its checkpoint on the same warm machine).
+[ "${GPU_CHECK_KEEP_WORK:-0}" = 1 ] || rm -rf "$work"
+mkdir -p "$work"
 log="$OUT/gpu-check.log"
 summary="$OUT/summary.txt"
 : > "$summary"
@@ -62,9 +65,10 @@ steps="${GPU_CHECK_STEPS:-1000}"; [ "$dry" = 1 ] && steps=3
 
 section() { echo; echo "=== [$(( $(date +%s) - start )) s] $* ==="; }
 # GPU_CHECK_PARTS: comma-separated subset of
-#   bandwidth,tests,history,bench,fma,np2,crush,cpu,ncu   (default: all)
+#   bandwidth,tests,history,bench,fma,np2,crush,crushmore,cpu,ncu   (default: all
+#   but crushmore)
 parts=",${GPU_CHECK_PARTS:-all},"
-want() { [[ "$parts" == *",all,"* || "$parts" == *",$1,"* ]]; }
+want() { [[ ( "$parts" == *",all,"* && "$1" != crushmore ) || "$parts" == *",$1,"* ]]; }
 note() { echo "$*" | tee -a "$summary"; }
 left() { echo $(( budget - ( $(date +%s) - start ) )); }
 # limit SECONDS CMD...: runs CMD with at most SECONDS, less if the budget is short.
@@ -91,7 +95,8 @@ note "machine: $(. /etc/os-release; echo "$PRETTY_NAME"), $(getconf GNU_LIBC_VER
 
 section "bundle"
 mkdir -p /tmp/mpib
-tar xzf .devbundle/bundle.tgz -C /tmp/mpib || { echo "cannot unpack .devbundle/bundle.tgz (carry it)"; exit 1; }
+[ -f /tmp/mpib/bundle/env.sh ] && [ "${GPU_CHECK_KEEP_WORK:-0}" = 1 ] ||
+  tar xzf .devbundle/bundle.tgz -C /tmp/mpib || { echo "cannot unpack .devbundle/bundle.tgz (carry it)"; exit 1; }
 # shellcheck disable=SC1091
 . /tmp/mpib/bundle/env.sh
 export ICEDEM_SOURCE_DIR="$here"
@@ -185,24 +190,13 @@ note "gpu tests np2 (one GPU): $([ "$rc" = 0 ] && echo PASS || echo "FAIL rc=$rc
 
 fi
 
-if want crush; then
-section "Bohai into steady crushing (pile 2 mm away, 0.05 s ramp)"
-ps=$(cat "$work/ps_bohai_best" 2>/dev/null || echo 0)
-# GPU_CHECK_CRUSH_S seconds of wall time (default 130; the budget may cut
-# it); GPU_CHECK_CRUSH_END sets the simulated end time outright. Simulated time that fits in 80 % of it at the measured speed
-# (rebuilds and the crushing zone slow it down: take 60 %), 0.12 to 10 s.
-crush_s="${GPU_CHECK_CRUSH_S:-130}"
-tend=$(env -u LD_LIBRARY_PATH python3 -c "
-ps=float('$ps' or 0); dt=1.292e-5; n=594000
-t = 0.6*0.8*$crush_s*ps/n*dt if ps > 0 else 0.12
-print('%.3f' % max(0.12, min(10.0, t)))" 2>/dev/null || echo 0.12)
-[ -n "${GPU_CHECK_CRUSH_END:-}" ] && tend="$GPU_CHECK_CRUSH_END"  # simulated seconds, when known
-[ "$dry" = 1 ] && tend=0.0002
-echo "end time $tend s"
-limit "$crush_s" mpirun -np 1 icedem run inputs/bohai_hybrid.toml --backend "$backend" --end-time "$tend" \
-  --set pile.gap=0.002 --set ice.ramp_time=0.05 --set output.history_interval=0.001 \
-  --set output.snapshot_interval=0 --set output.checkpoint_minutes=0 --out "$work/bohai_crush" 2>&1 | tee "$work/crush.txt"
-rc=${PIPESTATUS[0]}
+# The crushing run's settings: the pile 2 mm away, a 0.05 s ramp, 1 kHz
+# history, no snapshots or periodic checkpoints. It ends at its end time or
+# at its wall-time limit, where SIGUSR1 (forwarded by mpirun) makes it write
+# a checkpoint and stop cleanly, so part crushmore can go on from there.
+crush_sets=(--set pile.gap=0.002 --set ice.ramp_time=0.05 --set output.history_interval=0.001
+            --set output.snapshot_interval=0 --set output.checkpoint_minutes=0)
+crush_report() {
 if [ -f "$work/bohai_crush/history.h5" ]; then
   cp "$work/bohai_crush/history.h5" "$OUT/bohai_crush.h5"
   for d in time force_x bond_failures_total pile_contacts; do
@@ -242,10 +236,54 @@ print(f"  second half: failure rate {rate:.0f} bonds/s, loaded in {100*loaded:.0
       + ("steady crushing" if steady else "NOT steady crushing"))
 EOF
 else
-  note "bohai crushing run: no history (rc=$rc)"
+  note "bohai crushing run: no history"
 fi
 grep -E "particle-steps/s|wall time" "$work/crush.txt" | tail -n 2 | tee -a "$summary" > /dev/null
+}
+# crush_limit SECONDS CMD...: like limit, but the stop is SIGUSR1 (checkpoint).
+crush_limit() {
+  local want=$1; shift
+  local l; l=$(left)
+  [ "$l" -lt "$want" ] && want=$l
+  if [ "$want" -lt 20 ]; then echo "skipped (budget spent): $*"; return 124; fi
+  timeout --preserve-status -s USR1 -k 30 "$want" "$@"
+}
 
+if want crush; then
+section "Bohai into steady crushing (pile 2 mm away, 0.05 s ramp)"
+ps=$(cat "$work/ps_bohai_best" 2>/dev/null || echo 0)
+# GPU_CHECK_CRUSH_S seconds of wall time (default 130; the budget may cut
+# it); GPU_CHECK_CRUSH_END sets the simulated end time outright.
+# Otherwise: what fits in 80 % of the time at the measured speed (rebuilds
+# and the crushing zone slow it down: take 60 %), 0.12 to 10 s.
+crush_s="${GPU_CHECK_CRUSH_S:-130}"
+tend=$(env -u LD_LIBRARY_PATH python3 -c "
+ps=float('$ps' or 0); dt=1.292e-5; n=594000
+t = 0.6*0.8*$crush_s*ps/n*dt if ps > 0 else 0.12
+print('%.3f' % max(0.12, min(10.0, t)))" 2>/dev/null || echo 0.12)
+[ -n "${GPU_CHECK_CRUSH_END:-}" ] && tend="$GPU_CHECK_CRUSH_END"
+[ "$dry" = 1 ] && [ -z "${GPU_CHECK_CRUSH_END:-}" ] && tend=0.0002
+echo "end time $tend s"
+rm -rf "$work/bohai_crush"
+crush_limit "$crush_s" mpirun -np 1 icedem run inputs/bohai_hybrid.toml --backend "$backend" --end-time "$tend" \
+  "${crush_sets[@]}" --out "$work/bohai_crush" 2>&1 | tee "$work/crush.txt"
+note "bohai crushing run: rc=${PIPESTATUS[0]} (3: stopped at the time limit with a checkpoint)"
+crush_report
+fi
+
+if want crushmore; then
+section "Bohai crushing run continued from its last checkpoint (same machine)"
+ck=$(ls -1 "$work"/bohai_crush/checkpoints/ckpt_*.h5 2>/dev/null | tail -n 1)
+if [ -z "$ck" ]; then
+  note "crushmore: no checkpoint in $work/bohai_crush (run part crush first, on this machine)"
+else
+  crush_s="${GPU_CHECK_CRUSH_S:-130}"
+  tend="${GPU_CHECK_CRUSH_END:-10}"
+  crush_limit "$crush_s" mpirun -np 1 icedem run inputs/bohai_hybrid.toml --backend "$backend" --end-time "$tend" \
+    "${crush_sets[@]}" --restart "$ck" --out "$work/bohai_crush" 2>&1 | tee "$work/crush.txt"
+  note "bohai crushing run continued from $(basename "$ck"): rc=${PIPESTATUS[0]}"
+  crush_report
+fi
 fi
 
 if want cpu; then
