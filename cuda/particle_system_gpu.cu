@@ -192,6 +192,22 @@ struct GatherKeptBody {
   }
 };
 
+/// The step's four integer counts in one pass: per particle they are almost
+/// always zero, so the atomics are rare; integer sums are exact in any
+/// order. (Four CUB sums cost four launches and ~50 us a step on Bohai.)
+struct StepCountsBody {
+  const int32_t* failures;
+  const int32_t* overflow;
+  const int32_t* missing;
+  const int32_t* touch;
+  unsigned long long* out;
+  __device__ void operator()(int i) const {
+    const int32_t v[4] = {failures[i], overflow[i], missing[i], touch[i]};
+    for (int k = 0; k < 4; ++k)
+      if (v[k] != 0) atomicAdd(out + k, static_cast<unsigned long long>(v[k]));
+  }
+};
+
 struct GatherPileBody {
   ParticleView p;
   const int32_t* idx;
@@ -707,12 +723,11 @@ StepCounts ParticleSystemGPU::counts() {
     d.last_touching = 0;
     return c;
   }
-  const int32_t* arrays[4] = {d.v.failures, d.v.overflow, d.v.missing, d.v.pile_touch};
-  for (int k = 0; k < 4; ++k) {
-    int64_t* out = d.sums.p + k;
-    const int32_t* in = arrays[k];
-    d.cub([&](void* t, size_t& b) { return cub::DeviceReduce::Sum(t, b, in, out, n, d.stream); });
-  }
+  // Counts are non-negative: unsigned 64-bit atomics on the int64 sums.
+  unsigned long long* out = reinterpret_cast<unsigned long long*>(d.sums.p);
+  ICEDEM_CUDA_CHECK(cudaMemsetAsync(out, 0, 4 * sizeof(int64_t), d.stream));
+  forEachDevice(n, StepCountsBody{d.v.failures, d.v.overflow, d.v.missing, d.v.pile_touch, out},
+                d.stream);
   ICEDEM_CUDA_CHECK(
       cudaMemcpyAsync(d.h_sums.p, d.sums.p, 4 * sizeof(int64_t), cudaMemcpyDeviceToHost, d.stream));
   d.sync();
