@@ -1,6 +1,8 @@
 #!/bin/bash
 # The Bohai case on GPUs: one MPI rank per GPU (ranks bind to GPUs by
-# node-local rank). Build with -DICEDEM_CUDA=ON (docs/gpu.md).
+# node-local rank). Build with -DICEDEM_CUDA=ON (docs/gpu.md). With a
+# CUDA-aware MPI add --set run.cuda_aware_mpi=true (the run refuses it when
+# the MPI library is not CUDA-aware).
 #SBATCH --job-name=icedem-bohai-gpu
 #SBATCH --nodes=1
 #SBATCH --ntasks-per-node=4
