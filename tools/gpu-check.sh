@@ -162,8 +162,11 @@ for sh in $shapes; do
 done
 note "best launch shape: $best_name (${best_env[*]}), $best_ps particle-steps/s"
 echo "$best_ps" > "$work/ps_bohai_best"
-[ "$dry" != 1 ] && bench bohai_best_fma inputs/bohai_hybrid.toml "$steps" ICEDEM_GPU_FMAD=1
-[ "$dry" != 1 ] && bench bohai_capped inputs/bohai_hybrid.toml "$steps" ICEDEM_GPU_FORCE_CAPPED=1
+# GPU_CHECK_BENCH_EXTRA=0 skips the FMA and capped-register variants.
+if [ "$dry" != 1 ] && [ "${GPU_CHECK_BENCH_EXTRA:-1}" = 1 ]; then
+  bench bohai_best_fma inputs/bohai_hybrid.toml "$steps" ICEDEM_GPU_FMAD=1
+  bench bohai_capped inputs/bohai_hybrid.toml "$steps" ICEDEM_GPU_FORCE_CAPPED=1
+fi
 bench wind_best inputs/wind_turbine.toml "$steps"
 # Per-method split (each method synchronised at its end, so slightly slower).
 bench bohai_best_profiled inputs/bohai_hybrid.toml "$(( steps / 3 + 1 ))" ICEDEM_GPU_PROFILE=1
