@@ -389,6 +389,18 @@ struct ParticleSystemGPU::Device {
     v.slot_stride = static_cast<int>(cap);
   }
 
+  /// Device words to a host vector through a pinned buffer (synchronises).
+  void toHost(const double* dev, size_t words, PinnedArray<double>& pinned,
+              std::vector<double>& out) {
+    out.resize(words);
+    if (words == 0) return;
+    double* pin = pinned.reserve(words);
+    ICEDEM_CUDA_CHECK(
+        cudaMemcpyAsync(pin, dev, words * sizeof(double), cudaMemcpyDeviceToHost, stream));
+    sync();
+    std::memcpy(out.data(), pin, words * sizeof(double));
+  }
+
   /// Host indices to the device (through pinned memory).
   const int32_t* uploadIndices(const std::vector<int32_t>& idx) {
     const size_t n = std::max<size_t>(idx.size(), 1);
@@ -598,14 +610,7 @@ const double* ParticleSystemGPU::ownedX() {
   ensureDevice();
   Device& d = *m_d;
   Timed timed(d, kOwnedX);
-  const size_t n = static_cast<size_t>(d.v.n_owned);
-  d.x_host.resize(n);
-  if (n == 0) return d.x_host.data();
-  double* pinned = d.x_pinned.reserve(n);
-  ICEDEM_CUDA_CHECK(
-      cudaMemcpyAsync(pinned, d.v.x, n * sizeof(double), cudaMemcpyDeviceToHost, d.stream));
-  d.sync();
-  std::memcpy(d.x_host.data(), pinned, n * sizeof(double));
+  d.toHost(d.v.x, static_cast<size_t>(d.v.n_owned), d.x_pinned, d.x_host);
   return d.x_host.data();
 }
 
@@ -614,16 +619,14 @@ void ParticleSystemGPU::packParticles(const std::vector<int32_t>& idx, std::vect
   Device& d = *m_d;
   Timed timed(d, kPackParticles);
   const size_t n = idx.size(), words = n * kParticleRecordWords;
-  out.resize(words);
-  if (n == 0) return;
+  if (n == 0) {
+    out.clear();
+    return;
+  }
   const int32_t* di = d.uploadIndices(idx);
   double* buf = d.records.reserve(words);
   forEachDevice(static_cast<int>(n), PackParticles{d.v, di, buf}, d.stream);
-  double* pinned = d.records_pinned.reserve(words);
-  ICEDEM_CUDA_CHECK(
-      cudaMemcpyAsync(pinned, buf, words * sizeof(double), cudaMemcpyDeviceToHost, d.stream));
-  d.sync();
-  std::memcpy(out.data(), pinned, words * sizeof(double));
+  d.toHost(buf, words, d.records_pinned, out);
 }
 
 void ParticleSystemGPU::replaceOwned(const std::vector<int32_t>& keep,
@@ -857,16 +860,14 @@ void ParticleSystemGPU::packGhosts(const std::vector<int32_t>& idx, std::vector<
   Device& d = *m_d;
   Timed timed(d, kPackGhosts);
   const size_t n = idx.size(), words = n * kGhostRecordWords;
-  out.resize(words);
-  if (n == 0) return;
+  if (n == 0) {
+    out.clear();
+    return;
+  }
   const int32_t* di = d.ghostIndex(idx);
   double* buf = d.ghost_out.reserve(words);
   forEachDevice(static_cast<int>(n), PackGhosts{d.v, di, buf}, d.stream);
-  double* pinned = d.ghost_pinned_out.reserve(words);
-  ICEDEM_CUDA_CHECK(
-      cudaMemcpyAsync(pinned, buf, words * sizeof(double), cudaMemcpyDeviceToHost, d.stream));
-  d.sync();
-  std::memcpy(out.data(), pinned, words * sizeof(double));
+  d.toHost(buf, words, d.ghost_pinned_out, out);
 }
 
 void ParticleSystemGPU::unpackGhosts(int first, const std::vector<double>& in) {
