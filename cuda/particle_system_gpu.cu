@@ -295,9 +295,10 @@ struct ParticleSystemGPU::Device {
     bool valid = false;
   } ghost_index[2];
   int ghost_next = 0;
-  DeviceArray<double> ghost_out, ghost_in;
+  /// Ghost records per side (0 left, 1 right) on the device, handed to a
+  /// CUDA-aware MPI or staged through the pinned buffers.
+  DeviceArray<double> ghost_side_out[2], ghost_side_in[2];
   PinnedArray<double> ghost_pinned_out, ghost_pinned_in;
-  DeviceArray<double> ghost_side_out[2], ghost_side_in[2];  ///< CUDA-aware MPI, per side
 
   // Rebuild staging: transposes of whole-state copies, migration.
   DeviceArray<unsigned char> stage;  ///< one array's worth, slot-major <-> particle-major
@@ -401,18 +402,20 @@ struct ParticleSystemGPU::Device {
     std::memcpy(out.data(), pin, words * sizeof(double));
   }
 
-  /// Host indices to the device (through pinned memory).
-  const int32_t* uploadIndices(const std::vector<int32_t>& idx) {
-    const size_t n = std::max<size_t>(idx.size(), 1);
-    int32_t* pinned = move_idx_pinned.reserve(n);
-    int32_t* dev = move_idx.reserve(n);
-    sync();  // the pinned buffer may still feed an earlier copy
-    if (!idx.empty()) {
-      std::memcpy(pinned, idx.data(), idx.size() * sizeof(int32_t));
-      ICEDEM_CUDA_CHECK(cudaMemcpyAsync(dev, pinned, idx.size() * sizeof(int32_t),
-                                        cudaMemcpyHostToDevice, stream));
+  /// A host vector to a device buffer through a pinned buffer; returns the
+  /// device copy (the copy is queued on the stream).
+  template <class T>
+  T* toDevice(const std::vector<T>& host, PinnedArray<T>& pinned, DeviceArray<T>& dev) {
+    const size_t n = std::max<size_t>(host.size(), 1);
+    T* pin = pinned.reserve(n);
+    T* out = dev.reserve(n);
+    sync();  // the pinned and device buffers may still feed earlier work
+    if (!host.empty()) {
+      std::memcpy(pin, host.data(), host.size() * sizeof(T));
+      ICEDEM_CUDA_CHECK(
+          cudaMemcpyAsync(out, pin, host.size() * sizeof(T), cudaMemcpyHostToDevice, stream));
     }
-    return dev;
+    return out;
   }
 
   const int32_t* ghostIndex(const std::vector<int32_t>& idx) {
@@ -623,7 +626,7 @@ void ParticleSystemGPU::packParticles(const std::vector<int32_t>& idx, std::vect
     out.clear();
     return;
   }
-  const int32_t* di = d.uploadIndices(idx);
+  const int32_t* di = d.toDevice(idx, d.move_idx_pinned, d.move_idx);
   double* buf = d.records.reserve(words);
   forEachDevice(static_cast<int>(n), PackParticles{d.v, di, buf}, d.stream);
   d.toHost(buf, words, d.records_pinned, out);
@@ -637,13 +640,12 @@ void ParticleSystemGPU::replaceOwned(const std::vector<int32_t>& keep,
   const int kept = static_cast<int>(keep.size());
   bool identity = kept <= d.v.n_owned;
   for (int k = 0; identity && k < kept; ++k) identity = keep[static_cast<size_t>(k)] == k;
-  if (!identity) {
+  if (!identity && kept > 0) {
     // Stable compaction, array by array through the staging buffer.
-    const int32_t* dk = d.uploadIndices(keep);
+    const int32_t* dk = d.toDevice(keep, d.move_idx_pinned, d.move_idx);
     ParticleStore dummy;
     forEachArray(dummy, d.v, [&](auto& hv, auto*& dp, int per, bool) {
       using T = typename std::decay_t<decltype(hv)>::value_type;
-      if (kept == 0) return;
       T* st = reinterpret_cast<T*>(d.stage.reserve(d.cap * static_cast<size_t>(per) * sizeof(T)));
       forEachDevice(kept * per, GatherKeptBody<T>{dp, st, dk, kept, d.v.slot_stride}, d.stream);
       ICEDEM_CUDA_CHECK(cudaMemcpy2DAsync(
@@ -655,13 +657,7 @@ void ParticleSystemGPU::replaceOwned(const std::vector<int32_t>& keep,
   const int arriving = static_cast<int>(arrivals.size() / kParticleRecordWords);
   if (arriving > 0) {
     d.grow(kept + arriving);
-    const size_t words = arrivals.size();
-    d.sync();  // the pinned buffer may still feed an earlier copy
-    double* pinned = d.records_pinned.reserve(words);
-    std::memcpy(pinned, arrivals.data(), words * sizeof(double));
-    double* buf = d.records.reserve(words);
-    ICEDEM_CUDA_CHECK(
-        cudaMemcpyAsync(buf, pinned, words * sizeof(double), cudaMemcpyHostToDevice, d.stream));
+    const double* buf = d.toDevice(arrivals, d.records_pinned, d.records);
     forEachDevice(arriving, UnpackParticles{d.v, kept, buf}, d.stream);
   }
   d.v.n_owned = d.v.n_total = kept + arriving;
@@ -855,37 +851,17 @@ int64_t ParticleSystemGPU::buildNeighbors(double cutoff) {
   return over;
 }
 
+// The staged ghost path (any MPI): the in-place path's device buffers of
+// side 0, copied through pinned memory.
 void ParticleSystemGPU::packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out) {
-  ensureDevice();
-  Device& d = *m_d;
-  Timed timed(d, kPackGhosts);
-  const size_t n = idx.size(), words = n * kGhostRecordWords;
-  if (n == 0) {
-    out.clear();
-    return;
-  }
-  const int32_t* di = d.ghostIndex(idx);
-  double* buf = d.ghost_out.reserve(words);
-  forEachDevice(static_cast<int>(n), PackGhosts{d.v, di, buf}, d.stream);
-  d.toHost(buf, words, d.ghost_pinned_out, out);
+  const double* buf = packGhostsInPlace(0, idx);
+  m_d->toHost(buf, idx.size() * kGhostRecordWords, m_d->ghost_pinned_out, out);
 }
 
 void ParticleSystemGPU::unpackGhosts(int first, const std::vector<double>& in) {
   ensureDevice();
-  Device& d = *m_d;
-  Timed timed(d, kUnpackGhosts);
-  const int n = static_cast<int>(in.size() / kGhostRecordWords);
-  if (n == 0) return;
-  if (first < d.v.n_owned || first + n > d.v.n_total)
-    throw std::logic_error("ParticleSystemGPU::unpackGhosts: records outside the ghost range");
-  const size_t words = static_cast<size_t>(n) * kGhostRecordWords;
-  d.sync();  // the pinned and device buffers may still feed the previous unpack
-  double* pinned = d.ghost_pinned_in.reserve(words);
-  std::memcpy(pinned, in.data(), words * sizeof(double));
-  double* buf = d.ghost_in.reserve(words);
-  ICEDEM_CUDA_CHECK(
-      cudaMemcpyAsync(buf, pinned, words * sizeof(double), cudaMemcpyHostToDevice, d.stream));
-  forEachDevice(n, UnpackGhosts{d.v, first, buf}, d.stream);
+  m_d->toDevice(in, m_d->ghost_pinned_in, m_d->ghost_side_in[0]);
+  unpackGhostsInPlace(0, first, static_cast<int>(in.size() / kGhostRecordWords));
 }
 
 bool ParticleSystemGPU::deviceMemoryIsHostMemory() const {
@@ -923,8 +899,7 @@ void ParticleSystemGPU::unpackGhostsInPlace(int side, int first, int n) {
   Timed timed(d, kUnpackGhosts);
   if (n == 0) return;
   if (first < d.v.n_owned || first + n > d.v.n_total)
-    throw std::logic_error(
-        "ParticleSystemGPU::unpackGhostsInPlace: records outside the ghost range");
+    throw std::logic_error("ParticleSystemGPU::unpackGhosts: records outside the ghost range");
   forEachDevice(n, UnpackGhosts{d.v, first, d.ghost_side_in[side & 1].p}, d.stream);
 }
 

@@ -167,15 +167,10 @@ void Communicator::neighborExchange(const std::vector<double>& to_left,
   MPI_Waitall(4, req, MPI_STATUSES_IGNORE);
   from_left.resize(left == MPI_PROC_NULL ? 0 : static_cast<size_t>(gl));
   from_right.resize(right == MPI_PROC_NULL ? 0 : static_cast<size_t>(gr));
-  MPI_Irecv(from_left.data(), static_cast<int>(from_left.size()), MPI_DOUBLE, left, 13,
-            MPI_COMM_WORLD, &req[0]);
-  MPI_Irecv(from_right.data(), static_cast<int>(from_right.size()), MPI_DOUBLE, right, 14,
-            MPI_COMM_WORLD, &req[1]);
-  MPI_Isend(to_left.data(), static_cast<int>(to_left.size()), MPI_DOUBLE, left, 14, MPI_COMM_WORLD,
-            &req[2]);
-  MPI_Isend(to_right.data(), static_cast<int>(to_right.size()), MPI_DOUBLE, right, 13,
-            MPI_COMM_WORLD, &req[3]);
-  MPI_Waitall(4, req, MPI_STATUSES_IGNORE);
+  neighborExchange(to_left.data(), static_cast<int>(to_left.size()), to_right.data(),
+                   static_cast<int>(to_right.size()), from_left.data(),
+                   static_cast<int>(from_left.size()), from_right.data(),
+                   static_cast<int>(from_right.size()));
 }
 
 void Communicator::neighborExchange(const double* to_left, int n_to_left, const double* to_right,
