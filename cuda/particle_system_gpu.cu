@@ -123,6 +123,7 @@ void forEachArray(ParticleStore& h, ParticleView& d, F&& f) {
   ICEDEM_OWNED(xr)
   ICEDEM_OWNED(yr)
   ICEDEM_OWNED(zr)
+  ICEDEM_OWNED(slack2)
 #undef ICEDEM_OWNED
 }
 
@@ -773,7 +774,8 @@ std::vector<PileContribution> ParticleSystemGPU::pileContributions() {
   return out;
 }
 
-int64_t ParticleSystemGPU::buildNeighbors(double cutoff) {
+int64_t ParticleSystemGPU::buildNeighbors(const NeighborBuild& nb) {
+  const double cutoff = nb.cutoff;
   ensureDevice();
   Device& d = *m_d;
   Timed timed(d, kNeighbors);
@@ -831,6 +833,7 @@ int64_t ParticleSystemGPU::buildNeighbors(double cutoff) {
   g.cell_start = start;
   g.cell_particles = sorted_idx;
   d.phys->buildNeighbors(v, g, cutoff * cutoff, d.stream);
+  d.phys->rebuildAllowance(v, g, nb, d.stream);
 
   int64_t over = 0;
   if (no > 0) {

@@ -51,7 +51,7 @@ class ParticleSystemGPU : public ParticleSystem {
   double maxDisplacementSq() override;
   StepCounts counts() override;
   std::vector<PileContribution> pileContributions() override;
-  int64_t buildNeighbors(double cutoff) override;
+  int64_t buildNeighbors(const NeighborBuild& nb) override;
   void packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out) override;
   void unpackGhosts(int first, const std::vector<double>& in) override;
   bool hasDeviceState() const override { return true; }

@@ -35,6 +35,9 @@ struct PhysicsLaunchers {
   void (*cellIndex)(const ParticleView& v, const CellGridView& g, int32_t* cell, cudaStream_t st);
   void (*buildNeighbors)(const ParticleView& v, const CellGridView& g, double cutoff2,
                          cudaStream_t st);
+  /// slack2[i] for i < n_owned (RebuildAllowance), after buildNeighbors.
+  void (*rebuildAllowance)(const ParticleView& v, const CellGridView& g, const NeighborBuild& b,
+                           cudaStream_t st);
 };
 
 const PhysicsLaunchers& physicsExact();

@@ -58,13 +58,18 @@ void buildNeighborsLaunch(const ParticleView& v, const CellGridView& g, double c
                           cudaStream_t st) {
   forEachDevice(v.n_owned, local(BuildNeighbors{v, g, cutoff2}), st, kForceBlock);
 }
+void rebuildAllowanceLaunch(const ParticleView& v, const CellGridView& g, const NeighborBuild& b,
+                            cudaStream_t st) {
+  forEachDevice(v.n_owned, local(RebuildAllowance{v, g, b}), st, kForceBlock);
+}
 
 }  // namespace
 
 const PhysicsLaunchers& ICEDEM_PHYSICS_GETTER() {
   static const PhysicsLaunchers launchers{
-      ICEDEM_PHYSICS_NAME, kickDriftLaunch,      computeForcesLaunch, computeForcesCappedLaunch,
-      kickLaunch,          displacementSqLaunch, cellIndexLaunch,     buildNeighborsLaunch};
+      ICEDEM_PHYSICS_NAME,       kickDriftLaunch,      computeForcesLaunch,
+      computeForcesCappedLaunch, kickLaunch,           displacementSqLaunch,
+      cellIndexLaunch,           buildNeighborsLaunch, rebuildAllowanceLaunch};
   return launchers;
 }
 

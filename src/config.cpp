@@ -202,6 +202,10 @@ const KeyDesc kKeys[] = {
   {"neighbor", "rebalance_interval", Kind::Int, Rule::NonNeg, "a number of steps", "",
    "steps between load rebalancing of the MPI domains; 0: never", "numerical choice",
    ICEDEM_FIELD(neighbor.rebalance_interval)},
+  {"neighbor", "adaptive_skin", Kind::Bool, Rule::Any, "a boolean", "",
+   "fast particles far from everything outside their neighbour list may move further than "
+   "half the skin before a rebuild; results are the same either way, only the rebuilds fewer",
+   "numerical choice", ICEDEM_FIELD(neighbor.adaptive_skin)},
   // [output]
   {"output", "history_interval", Kind::Real, Rule::Positive, "an interval", "s",
    "time between history samples (force, pile motion, bond failures)",

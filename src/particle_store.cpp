@@ -25,7 +25,8 @@ void ParticleStore::resize(int n_owned, int n_total) {
   contact_partner.resize(no * kMaxContacts, -1);
   nbr.resize(no * kMaxNeighbors, -1);
   nbr_count.resize(no, 0);
-  for (auto* v : {&pile_fx, &pile_fy, &pile_mz, &contact_force, &xr, &yr, &zr}) v->resize(no, 0.0);
+  for (auto* v : {&pile_fx, &pile_fy, &pile_mz, &contact_force, &xr, &yr, &zr, &slack2})
+    v->resize(no, 0.0);
   for (auto* v : {&pile_touch, &failures, &overflow, &missing}) v->resize(no, 0);
   m_n_owned = n_owned;
   m_n_total = n_total;
@@ -58,6 +59,7 @@ ParticleView ParticleStore::view() {
   ICEDEM_POINT(xr)
   ICEDEM_POINT(yr)
   ICEDEM_POINT(zr)
+  ICEDEM_POINT(slack2)
 #undef ICEDEM_POINT
   return v;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -165,7 +166,7 @@ void Simulation::rebuild(bool rebalance) {
   }
   migrate();
   exchangeGhosts();
-  const int64_t over = m_system->buildNeighbors(m_model.cutoff);
+  const int64_t over = m_system->buildNeighbors(neighborBuild());
   m_overflow_total += m_comm.sumAll(over);
   // Measured balance: neighbours + a constant, per rank.
   int64_t my_cost = 0;
@@ -178,6 +179,26 @@ void Simulation::rebuild(bool rebalance) {
   m_force_rebuild = false;
   ++m_timers.rebuilds;
   m_timers.rebuild += Communicator::wtime() - t0;
+}
+
+NeighborBuild Simulation::neighborBuild() const {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  // Particles that would cross half the skin within this many steps get the
+  // wider search of RebuildAllowance: slower ones cost a rebuild at most
+  // this often, and the drifting sheet (hundreds of steps per half skin at
+  // crushing speeds) never pays for the search.
+  constexpr double kFastSteps = 200.0;
+  NeighborBuild b{};
+  b.cutoff = m_model.cutoff;
+  b.contact_range = 2.0 * m_model.radius;
+  b.half_skin = 0.5 * m_model.skin;
+  const double fast = b.half_skin / (kFastSteps * m_model.dt);
+  b.fast_speed2 = m_config.neighbor.adaptive_skin ? fast * fast : inf;
+  const int me = m_comm.rank();
+  b.cut_lo = me > 0 ? m_decomp->lo(me) : -inf;
+  b.cut_hi = me + 1 < m_comm.size() ? m_decomp->hi(me) : inf;
+  b.ghost_width = ghostWidth();
+  return b;
 }
 
 void Simulation::migrate() {
@@ -212,7 +233,7 @@ void Simulation::exchangeGhosts() {
   // A neighbour needs every particle within the ghost width of the cut:
   // what any pair evaluation before the next rebuild can read (cutoff 2r +
   // skin covers contacts and bonds, physics.md §4).
-  const double gw = m_model.cutoff;
+  const double gw = ghostWidth();
   const double lo = m_decomp->lo(me), hi = m_decomp->hi(me);
   const double* x = m_system->ownedX();
   for (int i = 0; i < n; ++i) {

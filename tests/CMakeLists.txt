@@ -44,6 +44,13 @@ add_test(NAME mpi_history_equality_demo
 set_tests_properties(mpi_history_equality_demo PROPERTIES LABELS "mpi;regression" PROCESSORS 2
                      ENVIRONMENT OMP_NUM_THREADS=1)
 
+# neighbor.adaptive_skin: the same history with and without it, fewer rebuilds.
+add_test(NAME mpi_adaptive_skin_equality
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/adaptive_skin_equality.sh $<TARGET_FILE:icedem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cases/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/adaptive_skin)
+set_tests_properties(mpi_adaptive_skin_equality PROPERTIES LABELS "mpi;regression" PROCESSORS 2
+                     ENVIRONMENT OMP_NUM_THREADS=1)
+
 # The demo, shortened: first contact, rising load, the pile moving in +x, bonds failing.
 add_test(NAME regression_demo
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/demo_short.sh $<TARGET_FILE:icedem>

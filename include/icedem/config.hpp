@@ -99,6 +99,7 @@ struct TimeConfig {
 struct NeighborConfig {
   double skin = 0.2;              ///< neighbor.skin, fraction of D
   int rebalance_interval = 2000;  ///< neighbor.rebalance_interval [steps]; 0: never
+  bool adaptive_skin = true;      ///< neighbor.adaptive_skin: larger allowance for fast debris
 };
 
 struct OutputConfig {

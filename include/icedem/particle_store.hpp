@@ -35,7 +35,7 @@ class ParticleStore {
   std::vector<int32_t> nbr, nbr_count;
   std::vector<double> pile_fx, pile_fy, pile_mz, contact_force;
   std::vector<int32_t> pile_touch, failures, overflow, missing;
-  std::vector<double> xr, yr, zr;
+  std::vector<double> xr, yr, zr, slack2;
 
  private:
   int m_n_owned = 0;

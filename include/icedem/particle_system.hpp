@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "icedem/kernels/neighbors.hpp"
 #include "icedem/kernels/step_params.hpp"
 #include "icedem/particle_store.hpp"
 
@@ -55,9 +56,10 @@ class ParticleSystem {
   /// Loads on the pile of the touching particles, sorted by gid.
   virtual std::vector<PileContribution> pileContributions();
 
-  /// After migration and ghost exchange: gid map, bond partners, cell grid
-  /// and neighbour lists (cutoff 2r + skin). Returns neighbour overflows.
-  virtual int64_t buildNeighbors(double cutoff);
+  /// After migration and ghost exchange: gid map, bond partners, cell grid,
+  /// neighbour lists (cutoff 2r + skin) and rebuild allowances. Returns
+  /// neighbour overflows.
+  virtual int64_t buildNeighbors(const NeighborBuild& nb);
 
   /// Neighbour counts of the owned particles at the last buildNeighbors, on
   /// the host (the decomposition's cost; valid until particles move ranks).

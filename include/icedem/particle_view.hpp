@@ -52,6 +52,9 @@ struct ParticleView {
   double* xr = nullptr;
   double* yr = nullptr;
   double* zr = nullptr;
+  /// Squared rebuild allowance beyond half the skin, per owned particle
+  /// (RebuildAllowance; 0 for most): DisplacementSq subtracts it.
+  double* slack2 = nullptr;
 };
 
 /// Index of slot k of particle i in an array of K slots a particle.

@@ -87,6 +87,11 @@ class Simulation {
  private:
   void rebuild(bool rebalance);
   void migrate();
+  /// The neighbour build's parameters at the current cuts.
+  NeighborBuild neighborBuild() const;
+  /// Ghosts sent to a neighbour rank: particles within this of the cut, what
+  /// any pair evaluation before the next rebuild can read [m].
+  double ghostWidth() const { return m_model.cutoff; }
   void exchangeGhosts();
   void updateGhosts();
   StepParams stepParams() const;

@@ -63,7 +63,8 @@ std::vector<PileContribution> ParticleSystem::pileContributions() {
   return out;
 }
 
-int64_t ParticleSystem::buildNeighbors(double cutoff) {
+int64_t ParticleSystem::buildNeighbors(const NeighborBuild& nb) {
+  const double cutoff = nb.cutoff;
   ParticleView v = m_host.view();
   const int nt = v.n_total;
   // Global-id map over owned and ghosts.
@@ -101,6 +102,7 @@ int64_t ParticleSystem::buildNeighbors(double cutoff) {
   g.cell_start = m_cell_start.data();
   g.cell_particles = m_cell_particles.data();
   forEachHost(v.n_owned, BuildNeighbors{v, g, cutoff * cutoff});
+  forEachHost(v.n_owned, RebuildAllowance{v, g, nb});
   int64_t over = 0;
   for (int i = 0; i < v.n_owned; ++i) over += v.overflow[i];
   return over;

@@ -144,6 +144,7 @@ uint64_t configHash(const Config& c) {
   n.output = OutputConfig{};
   n.run.backend = BackendKind::Cpu;
   n.run.cuda_aware_mpi = false;
+  n.neighbor.adaptive_skin = true;  // changes when lists are rebuilt, never the results
   return fnv1a64(toTomlString(n));
 }
 

@@ -47,13 +47,16 @@ struct Kick {
   }
 };
 
-/// Squared displacement since the last neighbour-list build.
+/// Squared displacement since the last neighbour-list build, less the
+/// particle's extra allowance (RebuildAllowance; 0 for most particles, which
+/// leaves the value exact): a rebuild is due when the largest exceeds
+/// (skin / 2)^2.
 struct DisplacementSq {
   ParticleView p;
   double* out;
   ICEDEM_HD void operator()(int i) const {
     const double dx = p.x[i] - p.xr[i], dy = p.y[i] - p.yr[i], dz = p.z[i] - p.zr[i];
-    out[i] = dx * dx + dy * dy + dz * dz;
+    out[i] = dx * dx + dy * dy + dz * dz - p.slack2[i];
   }
 };
 

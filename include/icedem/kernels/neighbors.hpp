@@ -3,6 +3,7 @@
 /// Broad phase on a uniform cell grid (cell edge >= cutoff = 2r + skin):
 /// per-particle bodies for binning and for the neighbour search, shared by
 /// the CPU backend and the CUDA backend (which sorts by cell with CUB).
+#include <cmath>
 #include <cstdint>
 
 #include "icedem/core/hd.hpp"
@@ -118,6 +119,84 @@ struct BuildNeighbors {
     p.xr[i] = xi;
     p.yr[i] = yi;
     p.zr[i] = zi;
+  }
+};
+
+/// What a neighbour-list build needs besides the particles (Simulation fills
+/// it from the model and the slab decomposition).
+struct NeighborBuild {
+  double cutoff;         ///< list radius 2r + skin [m]
+  double contact_range;  ///< 2r: only pairs closer than this interact [m]
+  double half_skin;      ///< the standard rebuild allowance [m]
+  /// Squared speed above which a particle gets the wider search of
+  /// RebuildAllowance [m^2/s^2]; infinity turns it off.
+  double fast_speed2;
+  double cut_lo, cut_hi;  ///< slab cuts towards ranks that take ghosts; -inf / +inf where none
+  double ghost_width;     ///< ghosts sent are those within this of a cut [m]
+};
+
+/// Cells searched each way for RebuildAllowance: the nearest particle
+/// outside the list is found within kAllowanceCells cutoffs.
+constexpr int kAllowanceCells = 4;
+
+/// A larger rebuild allowance for fast particles far from everything outside
+/// their list (debris thrown clear of the crushing zone), so one of them no
+/// longer forces a rebuild every few steps. Results do not depend on when
+/// lists are rebuilt (neighbours are in gid order, contact history is keyed
+/// by gid, only pairs closer than 2r interact), so the allowance changes the
+/// rebuild count alone, provided no pair outside the lists can come within
+/// 2r before the next rebuild. That holds when a_i + a_j <= d_ij - 2r for
+/// every unlisted pair (d_ij at the build, >= cutoff). With g_i the distance
+/// from i to its nearest unlisted particle, a_i = max(h, (g_i - 2r) / 2)
+/// gives it: two such particles sum to at most d_ij - 2r, and with a
+/// standard partner (a_j = h = skin / 2, d_ij >= 2r + skin) the sum is
+/// (g_i - 2r) / 2 + h <= (d_ij - 2r) / 2 + (d_ij - 2r) / 2. Particles of
+/// the next rank that are not ghosts here are not in g_i: i keeps at least
+/// as far from a cut as a particle at the standard allowance can get
+/// (ghost width - h), so such pairs stay as far apart as the standard rule
+/// keeps them, and i cannot leave its slab before the next rebuild.
+/// Writes slack2 = a_i^2 - h^2 (0 for most particles): the rebuild test
+/// compares |x - x_build|^2 - slack2 with h^2.
+struct RebuildAllowance {
+  ParticleView p;
+  CellGridView g;
+  NeighborBuild b;
+  ICEDEM_HD void operator()(int i) const {
+    p.slack2[i] = 0.0;
+    const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    // Only where it pays (fast), and never where the list itself lost pairs.
+    if (!(v2 > b.fast_speed2) || p.overflow[i] > 0) return;
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+    const double cut2 = b.cutoff * b.cutoff;
+    // Particles within kAllowanceCells cell edges (>= cutoff) lie in the
+    // cells searched, clamped edge cells included.
+    const double reach = kAllowanceCells * b.cutoff;
+    double near2 = reach * reach;
+    const int cx = g.axisCell(xi, g.ox, g.nx), cy = g.axisCell(yi, g.oy, g.ny),
+              cz = g.axisCell(zi, g.oz, g.nz);
+    for (int z = cz - kAllowanceCells; z <= cz + kAllowanceCells; ++z) {
+      if (z < 0 || z >= g.nz) continue;
+      for (int y = cy - kAllowanceCells; y <= cy + kAllowanceCells; ++y) {
+        if (y < 0 || y >= g.ny) continue;
+        for (int x = cx - kAllowanceCells; x <= cx + kAllowanceCells; ++x) {
+          if (x < 0 || x >= g.nx) continue;
+          const int c = (z * g.ny + y) * g.nx + x;
+          for (int m = g.cell_start[c]; m < g.cell_start[c + 1]; ++m) {
+            const int j = g.cell_particles[m];
+            const double ddx = p.x[j] - xi, ddy = p.y[j] - yi, ddz = p.z[j] - zi;
+            const double d2 = ddx * ddx + ddy * ddy + ddz * ddz;
+            // Listed pairs (d2 < cutoff^2, BuildNeighbors' test) need no allowance.
+            if (d2 >= cut2 && d2 < near2) near2 = d2;
+          }
+        }
+      }
+    }
+    double a = 0.5 * (sqrt(near2) - b.contact_range);
+    const double from_lo = xi - b.cut_lo - b.ghost_width + b.half_skin;
+    const double from_hi = b.cut_hi - xi - b.ghost_width + b.half_skin;
+    if (from_lo < a) a = from_lo;
+    if (from_hi < a) a = from_hi;
+    if (a > b.half_skin) p.slack2[i] = a * a - b.half_skin * b.half_skin;
   }
 };
 
