@@ -182,6 +182,8 @@ TEST(Checkpoint, HashIgnoresOnlyWhatMayDifferOnRestart) {
   d.output.checkpoint_steps = 5;
   d.output.snapshot_interval = 0.1;
   d.run.backend = BackendKind::Cuda;
+  d.run.cuda_aware_mpi = true;
+  d.neighbor.adaptive_skin = !c.neighbor.adaptive_skin;  // rebuild schedule only
   EXPECT_EQ(configHash(c), configHash(d));
   Config e = c;
   e.ice.speed = 0.9;
