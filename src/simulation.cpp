@@ -240,15 +240,21 @@ void Simulation::exchangeGhosts() {
     if (me > 0 && x[i] < lo + gw) m_ghost_left.push_back(i);
     if (me + 1 < m_comm.size() && x[i] >= hi - gw) m_ghost_right.push_back(i);
   }
-  std::vector<double> sl, sr, rl, rr;
-  m_system->packGhosts(m_ghost_left, sl);
-  m_system->packGhosts(m_ghost_right, sr);
-  m_comm.neighborExchange(sl, sr, rl, rr);
-  m_ghosts_from_left = static_cast<int>(rl.size() / kGhostRecordWords);
-  const int nr = static_cast<int>(rr.size() / kGhostRecordWords);
-  m_system->resizeGhosts(m_ghosts_from_left + nr);
-  m_system->unpackGhosts(n, rl);
-  m_system->unpackGhosts(n + m_ghosts_from_left, rr);
+  exchangeGhostRecords(true);
+}
+
+void Simulation::exchangeGhostRecords(bool new_lists) {
+  const int n = m_system->nOwned();
+  m_system->packGhosts(m_ghost_left, m_ghost_to_l);
+  m_system->packGhosts(m_ghost_right, m_ghost_to_r);
+  m_comm.neighborExchange(m_ghost_to_l, m_ghost_to_r, m_ghost_from_l, m_ghost_from_r);
+  if (new_lists) {
+    m_ghosts_from_left = static_cast<int>(m_ghost_from_l.size() / kGhostRecordWords);
+    const int nr = static_cast<int>(m_ghost_from_r.size() / kGhostRecordWords);
+    m_system->resizeGhosts(m_ghosts_from_left + nr);
+  }
+  m_system->unpackGhosts(n, m_ghost_from_l);
+  m_system->unpackGhosts(n + m_ghosts_from_left, m_ghost_from_r);
 }
 
 void Simulation::updateGhosts() {
@@ -268,12 +274,7 @@ void Simulation::updateGhosts() {
     m_system->unpackGhostsInPlace(1, n + nl, nr);
     return;
   }
-  std::vector<double> sl, sr, rl, rr;
-  m_system->packGhosts(m_ghost_left, sl);
-  m_system->packGhosts(m_ghost_right, sr);
-  m_comm.neighborExchange(sl, sr, rl, rr);
-  m_system->unpackGhosts(n, rl);
-  m_system->unpackGhosts(n + m_ghosts_from_left, rr);
+  exchangeGhostRecords(false);
 }
 
 StepCounts Simulation::reducePileLoad(const StepCounts& local) {

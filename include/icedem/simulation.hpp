@@ -94,6 +94,9 @@ class Simulation {
   double ghostWidth() const { return m_model.cutoff; }
   void exchangeGhosts();
   void updateGhosts();
+  /// Packs, exchanges and unpacks the ghost records of m_ghost_left/right
+  /// (staged); new_lists: a rebuild's, which also sizes the ghost range.
+  void exchangeGhostRecords(bool new_lists);
   StepParams stepParams() const;
   /// Gathers the pile load and this step's counts to the pile's owner, which
   /// advances the pile and broadcasts its state with the summed counts.
@@ -125,6 +128,9 @@ class Simulation {
   double m_imbalance = 1.0;
   std::vector<int32_t> m_ghost_left, m_ghost_right;  ///< owned indices sent as ghosts
   int m_ghosts_from_left = 0;
+  /// Ghost records to and from the left and right neighbours, kept between
+  /// steps so the per-step refresh allocates nothing.
+  std::vector<double> m_ghost_to_l, m_ghost_to_r, m_ghost_from_l, m_ghost_from_r;
   StepTimers m_timers;
 };
 
