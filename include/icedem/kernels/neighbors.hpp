@@ -29,6 +29,25 @@ struct CellGridView {
   ICEDEM_HD int cellOf(double x, double y, double z) const {
     return (axisCell(z, oz, nz) * ny + axisCell(y, oy, ny)) * nx + axisCell(x, ox, nx);
   }
+  /// Calls f(j) for every particle j in the cells up to k cells each way
+  /// from the one holding (x, y, z), z outermost, each cell in index order.
+  /// Every particle within k cell edges is visited (positions beyond the
+  /// grid are clamped into its edge cells, so those hold them too).
+  template <class F>
+  ICEDEM_HD void forEachNear(double x, double y, double z, int k, F&& f) const {
+    const int cx = axisCell(x, ox, nx), cy = axisCell(y, oy, ny), cz = axisCell(z, oz, nz);
+    for (int zc = cz - k; zc <= cz + k; ++zc) {
+      if (zc < 0 || zc >= nz) continue;
+      for (int yc = cy - k; yc <= cy + k; ++yc) {
+        if (yc < 0 || yc >= ny) continue;
+        for (int xc = cx - k; xc <= cx + k; ++xc) {
+          if (xc < 0 || xc >= nx) continue;
+          const int c = (zc * ny + yc) * nx + xc;
+          for (int m = cell_start[c]; m < cell_start[c + 1]; ++m) f(cell_particles[m]);
+        }
+      }
+    }
+  }
 };
 
 /// The grid over a bounding box [lo, hi] of n_total particles: cell edge =
@@ -77,43 +96,27 @@ struct BuildNeighbors {
   double cutoff2;
   ICEDEM_HD void operator()(int i) const {
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
-    const int cx = g.axisCell(xi, g.ox, g.nx), cy = g.axisCell(yi, g.oy, g.ny),
-              cz = g.axisCell(zi, g.oz, g.nz);
     int count = 0, over = 0;
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int z = cz + dz;
-      if (z < 0 || z >= g.nz) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int y = cy + dy;
-        if (y < 0 || y >= g.ny) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int x = cx + dx;
-          if (x < 0 || x >= g.nx) continue;
-          const int c = (z * g.ny + y) * g.nx + x;
-          for (int m = g.cell_start[c]; m < g.cell_start[c + 1]; ++m) {
-            const int j = g.cell_particles[m];
-            if (j == i) continue;
-            const double ddx = p.x[j] - xi, ddy = p.y[j] - yi, ddz = p.z[j] - zi;
-            if (ddx * ddx + ddy * ddy + ddz * ddz >= cutoff2) continue;
-            if (count == kMaxNeighbors) {
-              ++over;
-              continue;
-            }
-            // Insertion by gid.
-            const int64_t gj = p.gid[j];
-            int pos = count;
-            while (pos > 0) {
-              const int prev = p.nbr[neighborSlot(p, i, pos - 1)];
-              if (!(p.gid[prev] > gj)) break;
-              p.nbr[neighborSlot(p, i, pos)] = prev;
-              --pos;
-            }
-            p.nbr[neighborSlot(p, i, pos)] = j;
-            ++count;
-          }
-        }
+    g.forEachNear(xi, yi, zi, 1, [&](int j) {
+      if (j == i) return;
+      const double ddx = p.x[j] - xi, ddy = p.y[j] - yi, ddz = p.z[j] - zi;
+      if (ddx * ddx + ddy * ddy + ddz * ddz >= cutoff2) return;
+      if (count == kMaxNeighbors) {
+        ++over;
+        return;
       }
-    }
+      // Insertion by gid.
+      const int64_t gj = p.gid[j];
+      int pos = count;
+      while (pos > 0) {
+        const int prev = p.nbr[neighborSlot(p, i, pos - 1)];
+        if (!(p.gid[prev] > gj)) break;
+        p.nbr[neighborSlot(p, i, pos)] = prev;
+        --pos;
+      }
+      p.nbr[neighborSlot(p, i, pos)] = j;
+      ++count;
+    });
     p.nbr_count[i] = count;
     p.overflow[i] = over;
     p.xr[i] = xi;
@@ -168,29 +171,16 @@ struct RebuildAllowance {
     if (!(v2 > b.fast_speed2) || p.overflow[i] > 0) return;
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
     const double cut2 = b.cutoff * b.cutoff;
-    // Particles within kAllowanceCells cell edges (>= cutoff) lie in the
-    // cells searched, clamped edge cells included.
+    // Every particle within kAllowanceCells cell edges (each >= cutoff) is
+    // visited.
     const double reach = kAllowanceCells * b.cutoff;
     double near2 = reach * reach;
-    const int cx = g.axisCell(xi, g.ox, g.nx), cy = g.axisCell(yi, g.oy, g.ny),
-              cz = g.axisCell(zi, g.oz, g.nz);
-    for (int z = cz - kAllowanceCells; z <= cz + kAllowanceCells; ++z) {
-      if (z < 0 || z >= g.nz) continue;
-      for (int y = cy - kAllowanceCells; y <= cy + kAllowanceCells; ++y) {
-        if (y < 0 || y >= g.ny) continue;
-        for (int x = cx - kAllowanceCells; x <= cx + kAllowanceCells; ++x) {
-          if (x < 0 || x >= g.nx) continue;
-          const int c = (z * g.ny + y) * g.nx + x;
-          for (int m = g.cell_start[c]; m < g.cell_start[c + 1]; ++m) {
-            const int j = g.cell_particles[m];
-            const double ddx = p.x[j] - xi, ddy = p.y[j] - yi, ddz = p.z[j] - zi;
-            const double d2 = ddx * ddx + ddy * ddy + ddz * ddz;
-            // Listed pairs (d2 < cutoff^2, BuildNeighbors' test) need no allowance.
-            if (d2 >= cut2 && d2 < near2) near2 = d2;
-          }
-        }
-      }
-    }
+    g.forEachNear(xi, yi, zi, kAllowanceCells, [&](int j) {
+      const double ddx = p.x[j] - xi, ddy = p.y[j] - yi, ddz = p.z[j] - zi;
+      const double d2 = ddx * ddx + ddy * ddy + ddz * ddz;
+      // Listed pairs (d2 < cutoff^2, BuildNeighbors' test) need no allowance.
+      if (d2 >= cut2 && d2 < near2) near2 = d2;
+    });
     double a = 0.5 * (sqrt(near2) - b.contact_range);
     const double from_lo = xi - b.cut_lo - b.ghost_width + b.half_skin;
     const double from_hi = b.cut_hi - xi - b.ghost_width + b.half_skin;
