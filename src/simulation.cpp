@@ -345,11 +345,10 @@ void Simulation::step() {
   m_system->kickDrift(sp, iceSpeed(t_old + 0.5 * m_model.dt));
   ++m_step;
   const double t1 = Communicator::wtime();
-  std::vector<double> flags = {m_system->maxDisplacementSq()};
-  m_comm.maxAll(flags);
+  const double max_d2 = m_comm.maxAll(m_system->maxDisplacementSq());
   const double half_skin = 0.5 * m_model.skin;
   const double t2 = Communicator::wtime();
-  const bool rebuilding = flags[0] > half_skin * half_skin || m_force_rebuild;
+  const bool rebuilding = max_d2 > half_skin * half_skin || m_force_rebuild;
   if (rebuilding) {
     const bool rebalance = m_config.neighbor.rebalance_interval > 0 &&
                            m_step - m_last_rebalance >= m_config.neighbor.rebalance_interval;
