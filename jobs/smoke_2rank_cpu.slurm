@@ -11,5 +11,5 @@ module load openmpi hdf5/parallel 2>/dev/null || true
 cd "$SLURM_SUBMIT_DIR"
 export OMP_NUM_THREADS=1
 srun build/tests/mpi_tests
-srun build/icedem run inputs/demo.toml --end-time 0.2 --out out/smoke
+srun build/icedem run inputs/demo.toml --end-time 0.2 --out out/smoke --overwrite
 tools/icedem-analyze out/smoke/history.h5

@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   run->add_option("--restart", opt.restart,
                   "continue from this checkpoint (a file, or a run folder: its latest)");
   run->add_flag("--force", opt.force, "restart even if the checkpoint's case differs");
+  run->add_flag("--overwrite", opt.overwrite,
+                "replace the results of an earlier run in the --out folder (history, "
+                "checkpoints, snapshots)");
   run->add_option("--backend", opt.backend, "cpu or cuda (overrides run.backend)");
   run->add_flag("--quiet", opt.quiet, "no progress lines");
 

@@ -8,7 +8,9 @@ cd "$here"
 bash tools/build.sh
 root_flags=()
 [ "$(id -u)" = 0 ] && root_flags=(--allow-run-as-root)
-mpirun "${root_flags[@]}" --oversubscribe -np 2 build/icedem run inputs/demo.toml --out out/demo
+# --overwrite: running the main job again makes the demo anew.
+mpirun "${root_flags[@]}" --oversubscribe -np 2 build/icedem run inputs/demo.toml --out out/demo \
+  --overwrite
 # 4 Welch segments: the demo's ~0.6 s steady stage must hold 2 pile periods per
 # segment (docs/analysis.md); the default 8 needs ~0.9 s.
 tools/icedem-analyze out/demo/history.h5 --segments 4 --plots out/demo/plots | tee out/demo/analysis.txt

@@ -11,6 +11,7 @@
 #include "icedem/hcp_lattice.hpp"
 #include "icedem/io/checkpoint.hpp"
 #include "icedem/io/history_writer.hpp"
+#include "icedem/io/run_folder.hpp"
 #include "icedem/io/snapshot.hpp"
 #include "icedem/model_parameters.hpp"
 #include "icedem/particle_store.hpp"
@@ -200,6 +201,28 @@ void prepareHistory(const std::string& out_dir, const std::string& ckpt, const C
   if (!err.empty()) throw std::runtime_error(err);
 }
 
+/// A fresh run takes `out_dir` only when it holds no run's results, or
+/// replaces them when `overwrite` (rank 0 looks, every rank gets the verdict).
+void claimRunFolder(const std::string& out_dir, bool overwrite, const Communicator& comm) {
+  std::string refusal, err;
+  if (comm.isRoot()) {
+    try {
+      const RunFolderContents c = inspectRunFolder(out_dir);
+      if (!c.empty() && !overwrite)
+        refusal = occupiedRunFolderMessage(out_dir, c);
+      else if (!c.empty())
+        clearRunFolder(out_dir);
+    } catch (const std::exception& e) {
+      err = std::string("cannot clear the results of the earlier run in ") + out_dir + ": " +
+            e.what();
+    }
+  }
+  comm.broadcast(refusal, 0);
+  comm.broadcast(err, 0);
+  if (!refusal.empty()) throw ConfigError("--out", out_dir, refusal);
+  if (!err.empty()) throw std::runtime_error(err);
+}
+
 /// Resolves a checkpoint argument (file or run folder) on rank 0, for all.
 std::string resolveOnRoot(const std::string& arg, const Communicator& comm) {
   std::string path, err;
@@ -219,6 +242,7 @@ std::string resolveOnRoot(const std::string& arg, const Communicator& comm) {
 /// Runs case `c` into `out_dir`, from the start or from checkpoint `info`.
 int runCase(const Config& c, const CommandOptions& o, const std::string& out_dir,
             const CheckpointInfo* info, const Communicator& comm) {
+  if (!info) claimRunFolder(out_dir, o.overwrite, comm);
   const std::string warn = lengthWarning(c);
   if (!warn.empty() && comm.isRoot()) std::printf("%s\n", warn.c_str());
   RunOptions ro;

@@ -310,7 +310,36 @@ def scenario_refusals(np_):
                   "--set", "ice.speed=0.9", "--restart", good, "--force"])
     if "warning: --force" not in r.stdout:
         fail("--force gave no warning:\n" + r.stdout)
-    print("refusals: exit code 2 and one line each; --force overrides the hash")
+    # A fresh run into a folder with a run's results is refused and leaves
+    # them as they were; --overwrite replaces them (and only them).
+    def digest(folder):
+        files = [os.path.join(folder, "history.h5")] + checkpoints(folder)
+        return {p: open(p, "rb").read() for p in files}
+    before = digest(good_run)
+    r = run(np_, ["run", ARGS.case, "--out", good_run, "--quiet", "--end-time", "0.001"], rc=2)
+    line = one_error_line(r.stderr, "--out = %s: already holds the results of a run" % good_run)
+    for part in ("history.h5", "%d checkpoints" % len(checkpoints(good_run)),
+                 "--restart " + good_run, "--overwrite"):
+        if part not in line:
+            fail("the refusal must name %r: %s" % (part, line))
+    if digest(good_run) != before:
+        fail("a refused run changed the results already in " + good_run)
+    print("refused (occupied --out): " + line)
+    keep = os.path.join(good_run, "notes.txt")
+    with open(keep, "w") as f:
+        f.write("the user's own file\n")
+    run(np_, ["run", ARGS.case, "--out", good_run, "--quiet", "--end-time", "0.001", "--overwrite",
+              "--set", "output.checkpoint_steps=0"])
+    if checkpoints(good_run):
+        fail("--overwrite left the earlier run's checkpoints: %s" % checkpoints(good_run))
+    if not os.path.exists(keep):
+        fail("--overwrite removed a file that is not a run result: " + keep)
+    with h5py.File(os.path.join(good_run, "history.h5"), "r") as f:
+        t_end = float(f["history/time"][-1])
+    if not t_end < 0.0015:  # the new run's history (to 0.001 s), not the old one (to 0.002 s)
+        fail("--overwrite kept the earlier history (last sample at %g s)" % t_end)
+    print("refusals: exit code 2 and one line each; --force overrides the hash; "
+          "--overwrite replaces only the run's results")
 
 
 def check_xdmf(out, expect_grids, n_expected=None):

@@ -15,6 +15,7 @@ struct CommandOptions {
   double end_time = -1.0;
   std::string restart;
   bool force = false;
+  bool overwrite = false;  ///< a fresh run may replace the results in out_dir
   std::string backend;
   bool quiet = false;
   bool json = false;
@@ -27,7 +28,8 @@ struct CommandOptions {
 /// (SLURM's SIGTERM / SIGUSR1): resubmit with `icedem restart OUT`.
 /// `run` with o.restart set continues from that checkpoint (file, or run
 /// folder meaning its latest checkpoint) with the case's configuration,
-/// refusing another case's checkpoint unless o.force.
+/// refusing another case's checkpoint unless o.force. A fresh run refuses an
+/// out_dir that holds a run's results (io/run_folder.hpp) unless o.overwrite.
 int commandRun(const CommandOptions& o, const Communicator& comm);
 /// Continues from checkpoint o.restart with the configuration stored in it
 /// (o.end_time, o.backend may override); output into o.out_dir, or, when
