@@ -217,26 +217,41 @@ if first is None:
     print("  no pile contact: NOT crushing"); sys.exit()
 t0 = t[first]; span = t[-1] - t0
 print(f"  first contact at t = {t0:.4f} s")
-k = 4
+# Steady crushing: the crushing goes on and its statistics stop drifting.
+# At element scale it is cyclic (a row of elements crushed and cleared, the
+# sheet drifting one diameter D to the next; docs/validation.md), so it is
+# judged over at least 4 such cycles, 4 D / V, on quarters of the span:
+# failures and load in every quarter (sustained), the last two quarters'
+# mean loads and failure counts within a factor of 2 (stationary). Whether
+# the load stays on all the time, as the paper's hybrid runs do, is a
+# separate line (loaded in >= 95 % of the second half's samples).
+D, V, k = 0.0448, 0.2, 4
+qs = []  # per quarter: mean Fx, failures, loaded share
 for j in range(k):
     a, b = t0 + span * j / k, t0 + span * (j + 1) / k
     idx = [i for i in range(len(t)) if a <= t[i] <= b]
-    if not idx: continue
-    m = sum(fx[i] for i in idx) / len(idx)
-    print(f"  [{a:.3f}, {b:.3f}] s: mean Fx {m/1e3:9.2f} kN, max {max(fx[i] for i in idx)/1e3:9.2f} kN, "
-          f"failures {int(bt[idx[-1]] - bt[idx[0]]):7d}, contacts {int(sum(pc[i] for i in idx)/len(idx))}")
+    if len(idx) < 2:
+        qs.append(None); continue
+    qs.append((sum(fx[i] for i in idx) / len(idx), bt[idx[-1]] - bt[idx[0]],
+               sum(1 for i in idx if pc[i] > 0) / len(idx)))
+    print(f"  [{a:.3f}, {b:.3f}] s: mean Fx {qs[-1][0]/1e3:9.2f} kN, max {max(fx[i] for i in idx)/1e3:9.2f} kN, "
+          f"failures {int(qs[-1][1]):7d}, loaded {100*qs[-1][2]:3.0f} %, "
+          f"contacts {int(sum(pc[i] for i in idx)/len(idx))}")
+long_enough = span >= 4 * D / V
+sustained = all(q is not None and q[1] > 0 and q[2] > 0 for q in qs)
+def within2(x, y):
+    return x > 0 and y > 0 and max(x, y) <= 2 * min(x, y)
+stationary = sustained and within2(qs[2][0], qs[3][0]) and within2(qs[2][1], qs[3][1])
+steady = long_enough and sustained and stationary
+why = [w for w, ok in (("span %.2f s < 4 D/V = %.2f s" % (span, 4 * D / V), long_enough),
+                       ("a quarter without failures or load", sustained),
+                       ("last two quarters differ by more than a factor 2", stationary)) if not ok]
+print("  " + ("steady crushing" if steady else "NOT steady crushing: " + "; ".join(why)))
 last = [i for i in range(len(t)) if t[i] >= t0 + span / 2]
+loaded = sum(1 for i in last if pc[i] > 0) / len(last)
 rate = (bt[last[-1]] - bt[last[0]]) / max(t[last[-1]] - t[last[0]], 1e-9)
-loaded = sum(1 for i in last if fx[i] > 0) / len(last)
-quarter = [i for i in range(len(t)) if t[i] >= t0 + 0.75 * span]
-q_mean = sum(fx[i] for i in quarter) / len(quarter)
-peak = max(sum(fx[i] for i in range(len(t)) if a <= t[i] <= a + span / k) /
-           max(1, sum(1 for i in range(len(t)) if a <= t[i] <= a + span / k))
-           for a in [t0 + span * j / k for j in range(k)])
-steady = loaded >= 0.95 and rate > 0 and q_mean >= 0.25 * peak
-print(f"  second half: failure rate {rate:.0f} bonds/s, loaded in {100*loaded:.0f} % of the samples; "
-      f"last quarter mean {q_mean/1e3:.2f} kN vs largest quarter mean {peak/1e3:.2f} kN: "
-      + ("steady crushing" if steady else "NOT steady crushing"))
+print(f"  second half: failure rate {rate:.0f} bonds/s, pile loaded in {100*loaded:.0f} % of the samples"
+      + (" (continuous, as the paper's hybrid runs)" if loaded >= 0.95 else " (not continuous)"))
 EOF
 else
   note "bohai crushing run: no history"
