@@ -175,15 +175,44 @@ std::string runFolderOf(const std::string& ckpt) {
   return "";
 }
 
-/// A restart continues OUT/history.h5. Into a folder without one, it takes a
-/// copy of the checkpoint's run history (or starts an empty one).
-void prepareHistory(const std::string& out_dir, const std::string& ckpt, const Communicator& comm) {
+/// Why continuing checkpoint `info` into `out_dir`, whose history is
+/// `target`, would join two runs in one history; empty when it would not.
+/// Only a folder other than the checkpoint's own run folder can hold another
+/// run's history (a restart in place continues its own).
+std::string foreignHistory(const std::string& out_dir, const std::filesystem::path& target,
+                           const CheckpointInfo& info) {
   namespace fs = std::filesystem;
-  std::string err;
+  const std::string run = runFolderOf(info.path);
+  std::error_code ec;
+  if (!run.empty() && fs::equivalent(run, out_dir, ec)) return std::string();
+  const std::string stored = storedHistoryConfig(target.string());
+  if (stored.empty()) return std::string();  // an empty history, or none we can read
+  uint64_t theirs = 0;
+  try {
+    theirs = configHash(parseConfig(stored, {}, target.string()));
+  } catch (const ConfigError&) {
+    return std::string();  // a history of another icedem version: no verdict
+  }
+  if (theirs == info.config_hash) return std::string();
+  return "holds the history of another run (configuration hash " + hashHex(theirs) +
+         ", the checkpoint's " + hashHex(info.config_hash) +
+         "): continuing it there would join two runs in one history; choose another --out "
+         "(the checkpoint's own history is copied there)";
+}
+
+/// A restart continues OUT/history.h5. Into a folder without one, it takes a
+/// copy of the checkpoint's run history (or starts an empty one). A history
+/// of another run is refused (foreignHistory).
+void prepareHistory(const std::string& out_dir, const CheckpointInfo& info,
+                    const Communicator& comm) {
+  namespace fs = std::filesystem;
+  const std::string& ckpt = info.path;
+  std::string err, refusal;
   if (comm.isRoot()) {
     try {
       fs::create_directories(out_dir);
       const fs::path target = fs::path(out_dir) / "history.h5";
+      if (fs::exists(target)) refusal = foreignHistory(out_dir, target, info);
       if (!fs::exists(target)) {
         const std::string run = runFolderOf(ckpt);
         const fs::path source = run.empty() ? fs::path() : fs::path(run) / "history.h5";
@@ -197,7 +226,9 @@ void prepareHistory(const std::string& out_dir, const std::string& ckpt, const C
           std::string("cannot prepare the history of the restart in ") + out_dir + ": " + e.what();
     }
   }
+  comm.broadcast(refusal, 0);
   comm.broadcast(err, 0);
+  if (!refusal.empty()) throw ConfigError("--out", out_dir, refusal);
   if (!err.empty()) throw std::runtime_error(err);
 }
 
@@ -257,7 +288,7 @@ int runCase(const Config& c, const CommandOptions& o, const std::string& out_dir
       std::printf(
           "warning: --force: continuing %s (configuration hash %s) with this case (hash %s)\n",
           info->path.c_str(), hashHex(info->config_hash).c_str(), hashHex(mine).c_str());
-    prepareHistory(out_dir, info->path, comm);
+    prepareHistory(out_dir, *info, comm);
     comm.barrier();
     const double t0 = Communicator::wtime();
     restoreCheckpoint(sim, *info);

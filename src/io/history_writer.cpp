@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "checkpoint_hdf5.hpp"
+
 namespace icedem {
 
 namespace {
@@ -73,6 +75,14 @@ void scalarAttr(hid_t loc, const char* name, T value, hid_t type) {
 }
 
 }  // namespace
+
+std::string storedHistoryConfig(const std::string& path) {
+  h5::silenceErrors();
+  h5::Handle f = h5::openSerial(path);
+  std::string config;
+  if (!f.valid() || !h5::readStringAttr(f.get(), "config", config)) return std::string();
+  return config;
+}
 
 struct HistoryWriter::Impl {
   hid_t file = -1;

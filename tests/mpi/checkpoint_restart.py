@@ -310,6 +310,19 @@ def scenario_refusals(np_):
                   "--set", "ice.speed=0.9", "--restart", good, "--force"])
     if "warning: --force" not in r.stdout:
         fail("--force gave no warning:\n" + r.stdout)
+    # A restart into a folder holding another run's history is refused (it
+    # would join two runs in one history) and leaves that history as it was.
+    other = os.path.join(w, "other")
+    run(np_, ["run", ARGS.case, "--out", other, "--quiet", "--end-time", "0.001",
+              "--set", "ice.speed=0.9"])
+    other_history = open(os.path.join(other, "history.h5"), "rb").read()
+    r = run(np_, ["restart", good, "--out", other, "--quiet"], rc=2)
+    line = one_error_line(r.stderr, "--out = %s: holds the history of another run" % other)
+    if good_hash not in line:
+        fail("the refusal must name the checkpoint's hash %s: %s" % (good_hash, line))
+    if open(os.path.join(other, "history.h5"), "rb").read() != other_history:
+        fail("a refused restart changed the history in " + other)
+    print("refused (another run's history): " + line)
     # A fresh run into a folder with a run's results is refused and leaves
     # them as they were; --overwrite replaces them (and only them).
     def digest(folder):

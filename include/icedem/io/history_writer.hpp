@@ -27,6 +27,10 @@ struct HistoryAttributes {
   double pile_damping_ratio = 0, pile_natural_frequency_hz = 0;
 };
 
+/// The configuration (resolved TOML) stored in the history file at `path`;
+/// empty when the file has none or cannot be read.
+std::string storedHistoryConfig(const std::string& path);
+
 class HistoryWriter {
  public:
   /// Creates `path` (truncating), or with `resume_time` >= 0 opens it and
