@@ -175,6 +175,16 @@ std::string runFolderOf(const std::string& ckpt) {
   return "";
 }
 
+/// Rank 0 decided about `out_dir`: every rank gets the verdict and throws
+/// alike, a refusal (bad input, exit code 2) or an error.
+void shareVerdict(std::string refusal, std::string err, const std::string& out_dir,
+                  const Communicator& comm) {
+  comm.broadcast(refusal, 0);
+  comm.broadcast(err, 0);
+  if (!refusal.empty()) throw ConfigError("--out", out_dir, refusal);
+  if (!err.empty()) throw std::runtime_error(err);
+}
+
 /// Why continuing checkpoint `info` into `out_dir`, whose history is
 /// `target`, would join two runs in one history; empty when it would not.
 /// Only a folder other than the checkpoint's own run folder can hold another
@@ -206,15 +216,15 @@ std::string foreignHistory(const std::string& out_dir, const std::filesystem::pa
 void prepareHistory(const std::string& out_dir, const CheckpointInfo& info,
                     const Communicator& comm) {
   namespace fs = std::filesystem;
-  const std::string& ckpt = info.path;
   std::string err, refusal;
   if (comm.isRoot()) {
     try {
       fs::create_directories(out_dir);
       const fs::path target = fs::path(out_dir) / "history.h5";
-      if (fs::exists(target)) refusal = foreignHistory(out_dir, target, info);
-      if (!fs::exists(target)) {
-        const std::string run = runFolderOf(ckpt);
+      if (fs::exists(target)) {
+        refusal = foreignHistory(out_dir, target, info);
+      } else {
+        const std::string run = runFolderOf(info.path);
         const fs::path source = run.empty() ? fs::path() : fs::path(run) / "history.h5";
         if (!source.empty() && fs::exists(source))
           fs::copy_file(source, target);
@@ -226,10 +236,7 @@ void prepareHistory(const std::string& out_dir, const CheckpointInfo& info,
           std::string("cannot prepare the history of the restart in ") + out_dir + ": " + e.what();
     }
   }
-  comm.broadcast(refusal, 0);
-  comm.broadcast(err, 0);
-  if (!refusal.empty()) throw ConfigError("--out", out_dir, refusal);
-  if (!err.empty()) throw std::runtime_error(err);
+  shareVerdict(refusal, err, out_dir, comm);
 }
 
 /// A fresh run takes `out_dir` only when it holds no run's results, or
@@ -248,10 +255,7 @@ void claimRunFolder(const std::string& out_dir, bool overwrite, const Communicat
             e.what();
     }
   }
-  comm.broadcast(refusal, 0);
-  comm.broadcast(err, 0);
-  if (!refusal.empty()) throw ConfigError("--out", out_dir, refusal);
-  if (!err.empty()) throw std::runtime_error(err);
+  shareVerdict(refusal, err, out_dir, comm);
 }
 
 /// Resolves a checkpoint argument (file or run folder) on rank 0, for all.

@@ -187,6 +187,11 @@ std::string CheckpointWriter::fileName(int64_t step) {
   return buf;
 }
 
+bool CheckpointWriter::isFileName(const std::string& name) {
+  static const std::regex pattern("ckpt_[0-9]{12}\\.h5");
+  return std::regex_match(name, pattern);
+}
+
 std::string CheckpointWriter::write(Simulation& sim) {
   const double t0 = Communicator::wtime();
   ParticleSystem& ps = sim.particles();
@@ -274,13 +279,13 @@ std::string CheckpointWriter::write(Simulation& sim) {
 }
 
 std::vector<std::string> listCheckpoints(const std::string& dir) {
-  static const std::regex pattern("ckpt_[0-9]{12}\\.h5");
   std::vector<std::string> out;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (e.is_regular_file(ec) && std::regex_match(name, pattern)) out.push_back(e.path().string());
+    if (e.is_regular_file(ec) && CheckpointWriter::isFileName(name))
+      out.push_back(e.path().string());
   }
   // Fixed-width step numbers: name order is step order.
   std::sort(out.begin(), out.end());

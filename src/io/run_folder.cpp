@@ -1,34 +1,38 @@
 #include "icedem/io/run_folder.hpp"
 
 #include <filesystem>
-#include <regex>
 #include <system_error>
 #include <vector>
+
+#include "icedem/io/checkpoint.hpp"
+#include "icedem/io/snapshot.hpp"
 
 namespace icedem {
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::regex& checkpointName() {
-  static const std::regex r("ckpt_[0-9]{12}\\.h5(\\.tmp)?");
-  return r;
-}
-const std::regex& snapshotName() {
-  static const std::regex r("snap_[0-9]{6,}\\.h5(\\.tmp)?");
-  return r;
+/// `name` without the `.tmp` of an unfinished write: the writers' own name
+/// tests then count a killed write as a result too.
+std::string finishedName(const std::string& name) {
+  const std::string tmp = ".tmp";
+  const bool unfinished =
+      name.size() > tmp.size() && name.compare(name.size() - tmp.size(), tmp.size(), tmp) == 0;
+  return unfinished ? name.substr(0, name.size() - tmp.size()) : name;
 }
 
-/// Files of `dir` whose names match `pattern` (none when `dir` is absent).
-std::vector<fs::path> matching(const fs::path& dir, const std::regex& pattern) {
+/// Files of `dir` (none when it is absent) that `is_name` claims, finished or not.
+std::vector<fs::path> matching(const fs::path& dir, bool (*is_name)(const std::string&)) {
   std::vector<fs::path> out;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (std::regex_match(e.path().filename().string(), pattern)) out.push_back(e.path());
+    if (is_name(finishedName(e.path().filename().string()))) out.push_back(e.path());
   }
   return out;
 }
+
+bool isSnapshot(const std::string& name) { return SnapshotWriter::isFileName(name); }
 
 std::string plural(int64_t n, const char* what) {
   return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
@@ -51,16 +55,17 @@ RunFolderContents inspectRunFolder(const std::string& dir) {
   const fs::path d(dir);
   std::error_code ec;
   c.history = fs::exists(d / "history.h5", ec);
-  c.checkpoints = static_cast<int64_t>(matching(d / "checkpoints", checkpointName()).size());
-  c.snapshots = static_cast<int64_t>(matching(d / "snapshots", snapshotName()).size());
+  c.checkpoints =
+      static_cast<int64_t>(matching(d / "checkpoints", &CheckpointWriter::isFileName).size());
+  c.snapshots = static_cast<int64_t>(matching(d / "snapshots", isSnapshot).size());
   c.xdmf = fs::exists(d / "snapshots.xdmf", ec);
   return c;
 }
 
 void clearRunFolder(const std::string& dir) {
   const fs::path d(dir);
-  std::vector<fs::path> doomed = matching(d / "checkpoints", checkpointName());
-  for (const fs::path& p : matching(d / "snapshots", snapshotName())) doomed.push_back(p);
+  std::vector<fs::path> doomed = matching(d / "checkpoints", &CheckpointWriter::isFileName);
+  for (const fs::path& p : matching(d / "snapshots", isSnapshot)) doomed.push_back(p);
   for (const char* name : {"history.h5", "snapshots.xdmf"}) {
     std::error_code ec;
     if (fs::exists(d / name, ec)) doomed.push_back(d / name);

@@ -46,23 +46,30 @@ std::string SnapshotWriter::fileName(int64_t index) {
   return buf;
 }
 
+bool SnapshotWriter::isFileName(const std::string& name, int64_t* index) {
+  static const std::regex pattern("snap_([0-9]{6,})\\.h5");
+  std::smatch m;
+  if (!std::regex_match(name, m, pattern)) return false;
+  if (index) *index = std::stoll(m[1].str());
+  return true;
+}
+
 SnapshotWriter::SnapshotWriter(std::string out_dir, const Simulation& sim)
     : m_out(std::move(out_dir)), m_dir(m_out + "/snapshots"), m_comm(sim.comm()) {
   const double interval = sim.config().output.snapshot_interval;
   m_every = std::max<int64_t>(1, std::llround(interval / sim.model().dt));
   if (m_comm.isRoot()) {
     fs::create_directories(m_dir);
-    static const std::regex pattern("snap_([0-9]{6,})\\.h5");
     const double now = sim.time(), tol = 0.25 * static_cast<double>(m_every) * sim.model().dt;
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(m_dir)) {
       const std::string name = e.path().filename().string();
-      std::smatch m;
+      int64_t index = 0;
       if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) {
         fs::remove(e.path(), ec);
         continue;
       }
-      if (!std::regex_match(name, m, pattern)) continue;
+      if (!isFileName(name, &index)) continue;
       // Keep what the series had up to now; a killed run's later snapshots go.
       h5::Handle f = h5::openSerial(e.path().string());
       double t = 0.0;
@@ -74,7 +81,7 @@ SnapshotWriter::SnapshotWriter(std::string out_dir, const Simulation& sim)
         fs::remove(e.path(), ec);
         continue;
       }
-      m_entries.push_back({std::stoll(m[1].str()), t, n});
+      m_entries.push_back({index, t, n});
     }
     std::sort(m_entries.begin(), m_entries.end(),
               [](const Entry& a, const Entry& b) { return a.index < b.index; });

@@ -79,6 +79,8 @@ class CheckpointWriter {
 
   /// `ckpt_<step 12 digits>.h5`.
   static std::string fileName(int64_t step);
+  /// True for a name fileName gives (a complete checkpoint's).
+  static bool isFileName(const std::string& name);
 
  private:
   std::string m_dir;

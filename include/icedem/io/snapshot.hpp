@@ -36,6 +36,8 @@ class SnapshotWriter {
 
   /// `snap_<index 6 digits>.h5`.
   static std::string fileName(int64_t index);
+  /// True for a name fileName gives; then `*index` (if given) is its index.
+  static bool isFileName(const std::string& name, int64_t* index = nullptr);
 
  private:
   struct Entry {
