@@ -16,7 +16,7 @@
 # on the top kernels. Each part has its own time limit; the whole stays
 # under GPU_CHECK_BUDGET seconds (default 500). $OUT gets at most 8 files:
 # gpu-check.log (everything), summary.txt (the table printed last),
-# machine.txt, ncu.txt, bohai_crush.h5.
+# machine.txt, ncu.txt, bohai_crush.h5, sanitizer.txt (only when a gpu test fails).
 #
 # Dry run on a machine without a GPU (tests the script): GPU_CHECK_DRYRUN=1
 # uses the CPU backend for icedem and the emulated gpu tests.
@@ -119,6 +119,22 @@ ICEDEM_GPU_BIG=1 limit 200 mpirun -np 1 -x ICEDEM_GPU_BIG -x ICEDEM_SOURCE_DIR "
 rc=${PIPESTATUS[0]}
 note "gpu tests np1 (exact): $([ "$rc" = 0 ] && echo PASS || echo "FAIL rc=$rc")"
 grep -E '^\[ gpu ' "$work/tests_np1.txt" | sed 's/^\[ gpu      \] /  /' | tee -a "$summary" > /dev/null
+# A failure on real hardware that the host emulation did not show is most
+# likely a memory fault or a race: run the first failed test (small cases
+# only) under compute-sanitizer, when the machine has it, so one call says
+# which kernel and which address.
+san=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null | head -n 1)
+failed=$(grep -Eo '^\[  FAILED  \] [A-Za-z0-9_]+\.[A-Za-z0-9_]+' "$work/tests_np1.txt" | head -n 1 | awk '{print $NF}')
+if [ "$rc" != 0 ] && [ "$dry" != 1 ] && [ -n "$san" ] && [ -n "$failed" ]; then
+  for tool in memcheck racecheck; do
+    limit 90 mpirun -np 1 -x ICEDEM_SOURCE_DIR env -u LD_LIBRARY_PATH "$san" --tool "$tool" \
+      --print-limit 20 env LD_LIBRARY_PATH="$LD_LIBRARY_PATH" "$(command -v "$gpu_tests")" \
+      --gtest_color=no --gtest_filter="$failed" > "$work/sanitizer_$tool.txt" 2>&1
+    note "compute-sanitizer $tool on $failed: rc=$?"
+    grep -E "^=========" "$work/sanitizer_$tool.txt" | head -n 12 | tee -a "$summary" > /dev/null
+    cat "$work/sanitizer_$tool.txt" >> "$OUT/sanitizer.txt"
+  done
+fi
 
 fi
 
