@@ -299,7 +299,13 @@ struct ParticleSystemGPU::Device {
   /// Ghost records per side (0 left, 1 right) on the device, handed to a
   /// CUDA-aware MPI or staged through the pinned buffers.
   DeviceArray<double> ghost_side_out[2], ghost_side_in[2];
-  PinnedArray<double> ghost_pinned_out, ghost_pinned_in;
+  PinnedArray<double> ghost_pinned_out[2], ghost_pinned_in[2];
+  bool refresh_on_device = false;  ///< run.cuda_aware_mpi: MPI reads the device buffers
+
+  /// The force parts (ForcePart) of the last build: 0 Interior, 1 Halo;
+  /// their marks (MarkHaloDependent) and compacted lists.
+  DeviceArray<int32_t> part_mark[2], part_list[2];
+  int part_count[2] = {0, 0};
 
   // Rebuild staging: transposes of whole-state copies, migration.
   DeviceArray<unsigned char> stage;  ///< one array's worth, slot-major <-> particle-major
@@ -418,6 +424,10 @@ struct ParticleSystemGPU::Device {
     }
     return out;
   }
+
+  /// Packs the ghost records of idx into the device buffer of `side`
+  /// (queued on the stream, not synchronised).
+  double* packGhostRecords(int side, const std::vector<int32_t>& idx);
 
   const int32_t* ghostIndex(const std::vector<int32_t>& idx) {
     for (GhostIndex& g : ghost_index)
@@ -680,14 +690,37 @@ void ParticleSystemGPU::kickDrift(const StepParams& s, double speed_mid) {
   m_d->phys->kickDrift(m_d->v, s, speed_mid, m_d->stream);
 }
 
-void ParticleSystemGPU::computeForces(const StepParams& s) {
+void ParticleSystemGPU::computeForces(const StepParams& s, ForcePart part) {
   ensureDevice();
-  Timed timed(*m_d, kForces);
-  if (m_d->capped_forces)
-    m_d->phys->computeForcesCapped(m_d->v, s, m_d->stream);
+  Device& d = *m_d;
+  Timed timed(d, kForces);
+  d.last_touching = -1;
+  const int32_t* list = nullptr;  // null: every owned particle
+  int n = d.v.n_owned;
+  if (part != ForcePart::All) {
+    const int k = part == ForcePart::Interior ? 0 : 1;
+    n = d.part_count[k];
+    if (n == 0) return;
+    list = d.part_list[k].p;
+  }
+  if (d.capped_forces)
+    d.phys->computeForcesCapped(d.v, s, list, n, d.stream);
   else
-    m_d->phys->computeForces(m_d->v, s, m_d->force_shape, m_d->stream);
-  m_d->last_touching = -1;
+    d.phys->computeForces(d.v, s, d.force_shape, list, n, d.stream);
+}
+
+std::vector<int32_t> ParticleSystemGPU::forcePartList(ForcePart part) {
+  ensureDevice();
+  Device& d = *m_d;
+  if (part == ForcePart::All) return ParticleSystem::forcePartList(part);
+  const int k = part == ForcePart::Interior ? 0 : 1;
+  std::vector<int32_t> out(static_cast<size_t>(d.part_count[k]));
+  if (!out.empty()) {
+    ICEDEM_CUDA_CHECK(cudaMemcpyAsync(out.data(), d.part_list[k].p, out.size() * sizeof(int32_t),
+                                      cudaMemcpyDeviceToHost, d.stream));
+    d.sync();
+  }
+  return out;
 }
 
 void ParticleSystemGPU::kick(const StepParams& s) {
@@ -835,6 +868,27 @@ int64_t ParticleSystemGPU::buildNeighbors(const NeighborBuild& nb) {
   d.phys->buildNeighbors(v, g, cutoff * cutoff, d.stream);
   d.phys->rebuildAllowance(v, g, nb, d.stream);
 
+  // The force parts: particles that read a ghost (Halo) and those that do
+  // not (Interior), each compacted in ascending order.
+  d.part_count[0] = d.part_count[1] = 0;
+  if (no > 0) {
+    const size_t sno = static_cast<size_t>(no);
+    forEachDevice(no,
+                  MarkHaloDependent{v, d.part_mark[1].reserve(sno), d.part_mark[0].reserve(sno)},
+                  d.stream);
+    for (int k = 0; k < 2; ++k) {
+      int32_t* out = d.part_list[k].reserve(sno);
+      const int32_t* flags = d.part_mark[k].p;
+      int* num = d.num_selected.p + 1 + k;
+      d.cub([&](void* t, size_t& b) {
+        return cub::DeviceSelect::Flagged(t, b, thrust::counting_iterator<int32_t>(0), flags, out,
+                                          num, no, d.stream);
+      });
+    }
+    ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.h_sums.p + 6, d.num_selected.p + 1, 2 * sizeof(int),
+                                      cudaMemcpyDeviceToHost, d.stream));
+  }
+
   int64_t over = 0;
   if (no > 0) {
     int64_t* out = d.sums.p + 4;
@@ -849,22 +903,38 @@ int64_t ParticleSystemGPU::buildNeighbors(const NeighborBuild& nb) {
                                       cudaMemcpyDeviceToHost, d.stream));
     d.sync();
     over = d.h_sums.p[4];
+    std::memcpy(d.part_count, d.h_sums.p + 6, 2 * sizeof(int));
   }
   d.last_touching = -1;
   return over;
 }
 
-// The staged ghost path (any MPI): the in-place path's device buffers of
-// side 0, copied through pinned memory.
+double* ParticleSystemGPU::Device::packGhostRecords(int side, const std::vector<int32_t>& idx) {
+  const size_t n = idx.size(), words = std::max<size_t>(n * kGhostRecordWords, 1);
+  double* buf = ghost_side_out[side & 1].reserve(words);
+  if (n > 0) forEachDevice(static_cast<int>(n), PackGhosts{v, ghostIndex(idx), buf}, stream);
+  return buf;
+}
+
+// A rebuild's ghost records (counts new): through the side-0 buffers.
 void ParticleSystemGPU::packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out) {
-  const double* buf = packGhostsInPlace(0, idx);
-  m_d->toHost(buf, idx.size() * kGhostRecordWords, m_d->ghost_pinned_out, out);
+  ensureDevice();
+  Device& d = *m_d;
+  Timed timed(d, kPackGhosts);
+  const double* buf = d.packGhostRecords(0, idx);
+  d.toHost(buf, idx.size() * kGhostRecordWords, d.ghost_pinned_out[0], out);
 }
 
 void ParticleSystemGPU::unpackGhosts(int first, const std::vector<double>& in) {
   ensureDevice();
-  m_d->toDevice(in, m_d->ghost_pinned_in, m_d->ghost_side_in[0]);
-  unpackGhostsInPlace(0, first, static_cast<int>(in.size() / kGhostRecordWords));
+  Device& d = *m_d;
+  Timed timed(d, kUnpackGhosts);
+  const int n = static_cast<int>(in.size() / kGhostRecordWords);
+  if (n == 0) return;
+  if (first < d.v.n_owned || first + n > d.v.n_total)
+    throw std::logic_error("ParticleSystemGPU::unpackGhosts: records outside the ghost range");
+  const double* buf = d.toDevice(in, d.ghost_pinned_in[0], d.ghost_side_in[0]);
+  forEachDevice(n, UnpackGhosts{d.v, first, buf}, d.stream);
 }
 
 bool ParticleSystemGPU::deviceMemoryIsHostMemory() const {
@@ -875,35 +945,54 @@ bool ParticleSystemGPU::deviceMemoryIsHostMemory() const {
 #endif
 }
 
-const double* ParticleSystemGPU::packGhostsInPlace(int side, const std::vector<int32_t>& idx) {
+void ParticleSystemGPU::setGhostRefreshOnDevice(bool on) { m_d->refresh_on_device = on; }
+
+// The per-step refresh: device buffers for a CUDA-aware MPI, otherwise
+// pinned host buffers per side that MPI reads and writes directly (no copy
+// into a vector). The upload of what arrived is queued behind the Interior
+// forces, so the host never waits for them here.
+const double* ParticleSystemGPU::packGhostRefresh(int side, const std::vector<int32_t>& idx) {
   ensureDevice();
   Device& d = *m_d;
   Timed timed(d, kPackGhosts);
-  const size_t n = idx.size(), words = std::max<size_t>(n * kGhostRecordWords, 1);
-  double* buf = d.ghost_side_out[side & 1].reserve(words);
-  if (n > 0) {
-    const int32_t* di = d.ghostIndex(idx);
-    forEachDevice(static_cast<int>(n), PackGhosts{d.v, di, buf}, d.stream);
+  side &= 1;
+  const double* buf = d.packGhostRecords(side, idx);
+  if (d.refresh_on_device) {
+    d.sync();  // MPI reads the buffer outside the stream
+    return buf;
   }
-  d.sync();  // MPI reads the buffer outside the stream
-  return buf;
+  const size_t words = idx.size() * kGhostRecordWords;
+  double* pin = d.ghost_pinned_out[side].reserve(std::max<size_t>(words, 1));
+  if (words > 0)
+    ICEDEM_CUDA_CHECK(
+        cudaMemcpyAsync(pin, buf, words * sizeof(double), cudaMemcpyDeviceToHost, d.stream));
+  d.sync();
+  return pin;
 }
 
-double* ParticleSystemGPU::ghostReceiveBuffer(int side, int n) {
+double* ParticleSystemGPU::ghostRefreshBuffer(int side, int n) {
   Device& d = *m_d;
   const size_t words = std::max<size_t>(static_cast<size_t>(n) * kGhostRecordWords, 1);
-  d.sync();  // the buffer may still feed the previous unpack
-  return d.ghost_side_in[side & 1].reserve(words);
+  d.sync();  // the buffer may still feed the previous step's upload or unpack
+  return d.refresh_on_device ? d.ghost_side_in[side & 1].reserve(words)
+                             : d.ghost_pinned_in[side & 1].reserve(words);
 }
 
-void ParticleSystemGPU::unpackGhostsInPlace(int side, int first, int n) {
+void ParticleSystemGPU::unpackGhostRefresh(int side, int first, int n) {
   ensureDevice();
   Device& d = *m_d;
   Timed timed(d, kUnpackGhosts);
   if (n == 0) return;
   if (first < d.v.n_owned || first + n > d.v.n_total)
-    throw std::logic_error("ParticleSystemGPU::unpackGhosts: records outside the ghost range");
-  forEachDevice(n, UnpackGhosts{d.v, first, d.ghost_side_in[side & 1].p}, d.stream);
+    throw std::logic_error(
+        "ParticleSystemGPU::unpackGhostRefresh: records outside the ghost range");
+  side &= 1;
+  const size_t words = static_cast<size_t>(n) * kGhostRecordWords;
+  double* dev = d.ghost_side_in[side].reserve(words);
+  if (!d.refresh_on_device)
+    ICEDEM_CUDA_CHECK(cudaMemcpyAsync(dev, d.ghost_pinned_in[side].p, words * sizeof(double),
+                                      cudaMemcpyHostToDevice, d.stream));
+  forEachDevice(n, UnpackGhosts{d.v, first, dev}, d.stream);
 }
 
 int gpuDeviceCount() {

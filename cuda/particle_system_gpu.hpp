@@ -46,7 +46,9 @@ class ParticleSystemGPU : public ParticleSystem {
   void resizeGhosts(int n_ghosts) override;
 
   void kickDrift(const StepParams& s, double speed_mid) override;
-  void computeForces(const StepParams& s) override;
+  using ParticleSystem::computeForces;
+  void computeForces(const StepParams& s, ForcePart part) override;
+  std::vector<int32_t> forcePartList(ForcePart part) override;
   void kick(const StepParams& s) override;
   double maxDisplacementSq() override;
   StepCounts counts() override;
@@ -56,9 +58,10 @@ class ParticleSystemGPU : public ParticleSystem {
   void unpackGhosts(int first, const std::vector<double>& in) override;
   bool hasDeviceState() const override { return true; }
   bool deviceMemoryIsHostMemory() const override;
-  const double* packGhostsInPlace(int side, const std::vector<int32_t>& idx) override;
-  double* ghostReceiveBuffer(int side, int n) override;
-  void unpackGhostsInPlace(int side, int first, int n) override;
+  void setGhostRefreshOnDevice(bool on) override;
+  const double* packGhostRefresh(int side, const std::vector<int32_t>& idx) override;
+  double* ghostRefreshBuffer(int side, int n) override;
+  void unpackGhostRefresh(int side, int first, int n) override;
 
   /// True once the device holds the authoritative state (after the upload).
   bool deviceCurrent() const;

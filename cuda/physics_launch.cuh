@@ -22,12 +22,15 @@ namespace gpu {
 struct PhysicsLaunchers {
   const char* name;  ///< "exact (--fmad=false)" or "fma"
   void (*kickDrift)(const ParticleView& v, const StepParams& s, double speed_mid, cudaStream_t st);
+  /// Forces of the n particles of `list` (ascending local indices), or of
+  /// every owned particle when list is null (n is then ignored).
   /// \param shape  block, grid cap and L1 carveout (ICEDEM_GPU_FORCE_*; docs/gpu.md)
   void (*computeForces)(const ParticleView& v, const StepParams& s, const LaunchShape& shape,
-                        cudaStream_t st);
+                        const int32_t* list, int n, cudaStream_t st);
   /// At most 128 registers a thread, blocks of 128 (4 blocks per
   /// multiprocessor instead of 3): ICEDEM_GPU_FORCE_CAPPED=1.
-  void (*computeForcesCapped)(const ParticleView& v, const StepParams& s, cudaStream_t st);
+  void (*computeForcesCapped)(const ParticleView& v, const StepParams& s, const int32_t* list,
+                              int n, cudaStream_t st);
   void (*kick)(const ParticleView& v, const StepParams& s, cudaStream_t st);
   /// out[i] = squared displacement since the last build, i < n_owned.
   void (*displacementSq)(const ParticleView& v, double* out, cudaStream_t st);

@@ -38,12 +38,22 @@ void kickDriftLaunch(const ParticleView& v, const StepParams& s, double speed_mi
                      cudaStream_t st) {
   forEachDevice(v.n_owned, local(KickDrift{v, s, speed_mid}), st);
 }
+// The whole owned range launches the body itself (no index load); a part
+// (ForcePart) goes through its list.
 void computeForcesLaunch(const ParticleView& v, const StepParams& s, const LaunchShape& shape,
-                         cudaStream_t st) {
-  forEachDevice(v.n_owned, local(ComputeForces{v, s}), st, shape);
+                         const int32_t* list, int n, cudaStream_t st) {
+  if (!list)
+    forEachDevice(v.n_owned, local(ComputeForces{v, s}), st, shape);
+  else
+    forEachDevice(n, local(OverList<ComputeForces>{list, ComputeForces{v, s}}), st, shape);
 }
-void computeForcesCappedLaunch(const ParticleView& v, const StepParams& s, cudaStream_t st) {
-  forEachDeviceBounded<kForceBlock, 4>(v.n_owned, local(ComputeForces{v, s}), st);
+void computeForcesCappedLaunch(const ParticleView& v, const StepParams& s, const int32_t* list,
+                               int n, cudaStream_t st) {
+  if (!list)
+    forEachDeviceBounded<kForceBlock, 4>(v.n_owned, local(ComputeForces{v, s}), st);
+  else
+    forEachDeviceBounded<kForceBlock, 4>(
+        n, local(OverList<ComputeForces>{list, ComputeForces{v, s}}), st);
 }
 void kickLaunch(const ParticleView& v, const StepParams& s, cudaStream_t st) {
   forEachDevice(v.n_owned, local(Kick{v, s}), st);

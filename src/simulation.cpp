@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <sstream>
@@ -41,6 +42,9 @@ Simulation::Simulation(const Config& c, const Communicator& comm, RunOptions opt
   m_decomp = std::make_unique<SlabDecomposition>(m_comm.size(), m_lattice.xMin(), m_lattice.xMax(),
                                                  m_model.cutoff);
   m_system = makeParticleSystem(m_config, m_lattice.count(), m_comm);
+  m_system->setGhostRefreshOnDevice(c.run.cuda_aware_mpi);
+  m_halo = std::make_unique<HaloExchange>(m_comm);
+  if (const char* e = std::getenv("ICEDEM_GHOST_OVERLAP")) m_overlap_ghosts = std::string(e) != "0";
   if (c.run.cuda_aware_mpi) {
     if (!m_system->hasDeviceState())
       throw std::runtime_error(
@@ -240,41 +244,37 @@ void Simulation::exchangeGhosts() {
     if (me > 0 && x[i] < lo + gw) m_ghost_left.push_back(i);
     if (me + 1 < m_comm.size() && x[i] >= hi - gw) m_ghost_right.push_back(i);
   }
-  exchangeGhostRecords(true);
-}
-
-void Simulation::exchangeGhostRecords(bool new_lists) {
-  const int n = m_system->nOwned();
+  // Counts are new: they travel with the records.
   m_system->packGhosts(m_ghost_left, m_ghost_to_l);
   m_system->packGhosts(m_ghost_right, m_ghost_to_r);
   m_comm.neighborExchange(m_ghost_to_l, m_ghost_to_r, m_ghost_from_l, m_ghost_from_r);
-  if (new_lists) {
-    m_ghosts_from_left = static_cast<int>(m_ghost_from_l.size() / kGhostRecordWords);
-    const int nr = static_cast<int>(m_ghost_from_r.size() / kGhostRecordWords);
-    m_system->resizeGhosts(m_ghosts_from_left + nr);
-  }
+  m_ghosts_from_left = static_cast<int>(m_ghost_from_l.size() / kGhostRecordWords);
+  const int nr = static_cast<int>(m_ghost_from_r.size() / kGhostRecordWords);
+  m_system->resizeGhosts(m_ghosts_from_left + nr);
   m_system->unpackGhosts(n, m_ghost_from_l);
   m_system->unpackGhosts(n + m_ghosts_from_left, m_ghost_from_r);
 }
 
-void Simulation::updateGhosts() {
-  if (m_comm.size() == 1) return;
+void Simulation::startGhostRefresh() {
+  // The counts are the last rebuild's on both sides: no size round. The
+  // buffers are the backend's (device memory for a CUDA-aware MPI).
   const int n = m_system->nOwned();
-  if (m_config.run.cuda_aware_mpi) {
-    // Device buffers straight to MPI; the counts are the rebuild's.
-    const int nl = m_ghosts_from_left, nr = m_system->nTotal() - n - m_ghosts_from_left;
-    const double* sl = m_system->packGhostsInPlace(0, m_ghost_left);
-    const double* sr = m_system->packGhostsInPlace(1, m_ghost_right);
-    double* rl = m_system->ghostReceiveBuffer(0, nl);
-    double* rr = m_system->ghostReceiveBuffer(1, nr);
-    const int w = kGhostRecordWords;
-    m_comm.neighborExchange(sl, static_cast<int>(m_ghost_left.size()) * w, sr,
-                            static_cast<int>(m_ghost_right.size()) * w, rl, nl * w, rr, nr * w);
-    m_system->unpackGhostsInPlace(0, n, nl);
-    m_system->unpackGhostsInPlace(1, n + nl, nr);
-    return;
-  }
-  exchangeGhostRecords(false);
+  const int nl = m_ghosts_from_left, nr = m_system->nTotal() - n - m_ghosts_from_left;
+  const int w = kGhostRecordWords;
+  const double* sl = m_system->packGhostRefresh(0, m_ghost_left);
+  const double* sr = m_system->packGhostRefresh(1, m_ghost_right);
+  double* rl = m_system->ghostRefreshBuffer(0, nl);
+  double* rr = m_system->ghostRefreshBuffer(1, nr);
+  m_halo->start(sl, static_cast<int>(m_ghost_left.size()) * w, sr,
+                static_cast<int>(m_ghost_right.size()) * w, rl, nl * w, rr, nr * w);
+}
+
+void Simulation::finishGhostRefresh() {
+  m_halo->finish();
+  const int n = m_system->nOwned();
+  const int nl = m_ghosts_from_left, nr = m_system->nTotal() - n - m_ghosts_from_left;
+  m_system->unpackGhostRefresh(0, n, nl);
+  m_system->unpackGhostRefresh(1, n + nl, nr);
 }
 
 StepCounts Simulation::reducePileLoad(const StepCounts& local) {
@@ -349,16 +349,31 @@ void Simulation::step() {
   const double half_skin = 0.5 * m_model.skin;
   const double t2 = Communicator::wtime();
   const bool rebuilding = max_d2 > half_skin * half_skin || m_force_rebuild;
+  // Between rebuilds the ghosts are refreshed; with several ranks the
+  // Interior forces (particles that read no ghost) are computed while the
+  // records travel, the Halo forces once they are in.
+  const bool refresh = !rebuilding && m_comm.size() > 1;
+  const bool overlap = refresh && m_overlap_ghosts;
   if (rebuilding) {
     const bool rebalance = m_config.neighbor.rebalance_interval > 0 &&
                            m_step - m_last_rebalance >= m_config.neighbor.rebalance_interval;
     rebuild(rebalance);
-  } else {
-    updateGhosts();
+  } else if (refresh) {
+    startGhostRefresh();
+    if (!overlap) finishGhostRefresh();
   }
   const double t3 = Communicator::wtime();
   sp = stepParams();
-  m_system->computeForces(sp);
+  double t_wait = 0.0;  // exposed refresh time inside the force phase
+  if (overlap) {
+    m_system->computeForces(sp, ForcePart::Interior);
+    const double ta = Communicator::wtime();
+    finishGhostRefresh();
+    t_wait = Communicator::wtime() - ta;
+    m_system->computeForces(sp, ForcePart::Halo);
+  } else {
+    m_system->computeForces(sp);
+  }
   const StepCounts c = m_system->counts();
   const double t4 = Communicator::wtime();
   const StepCounts sums = reducePileLoad(c);
@@ -376,8 +391,8 @@ void Simulation::step() {
   const double t5 = Communicator::wtime();
   m_system->kick(sp);
   const double t6 = Communicator::wtime();
-  m_timers.compute += (t1 - t0) + (t4 - t3) + (t6 - t5);
-  m_timers.comm += (t2 - t1) + (t5 - t4) + (rebuilding ? 0.0 : t3 - t2);
+  m_timers.compute += (t1 - t0) + (t4 - t3 - t_wait) + (t6 - t5);
+  m_timers.comm += (t2 - t1) + (t5 - t4) + t_wait + (rebuilding ? 0.0 : t3 - t2);
   if (m_history && m_step % m_sample_every == 0) {
     const double ti = Communicator::wtime();
     recordSample();

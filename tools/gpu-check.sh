@@ -11,7 +11,8 @@
 # mpirun), then in order of importance: device bandwidth; the gpu tests at 1
 # rank (with the Bohai case) and at 2 ranks on one GPU; 1-vs-2-rank
 # histories (h5diff); icedem bench on Bohai (exact, fma, capped registers)
-# and the wind turbine case; the CPU on the same machine; a Bohai run into
+# and the wind turbine case; 2 ranks on one GPU with and without the ghost
+# refresh overlapped; the CPU on the same machine; a Bohai run into
 # steady crushing, its length chosen from the measured speed; Nsight Compute
 # on the top kernels. Each part has its own time limit; the whole stays
 # under GPU_CHECK_BUDGET seconds (default 500). $OUT gets at most 8 files:
@@ -65,8 +66,8 @@ steps="${GPU_CHECK_STEPS:-1000}"; [ "$dry" = 1 ] && steps=3
 
 section() { echo; echo "=== [$(( $(date +%s) - start )) s] $* ==="; }
 # GPU_CHECK_PARTS: comma-separated subset of
-#   bandwidth,tests,history,bench,fma,np2,crush,crushmore,cpu,ncu   (default: all
-#   but crushmore)
+#   bandwidth,tests,history,bench,fma,np2,overlap,crush,crushmore,cpu,ncu
+#   (default: all but crushmore)
 parts=",${GPU_CHECK_PARTS:-all},"
 want() { [[ ( "$parts" == *",all,"* && "$1" != crushmore ) || "$parts" == *",$1,"* ]]; }
 note() { echo "$*" | tee -a "$summary"; }
@@ -206,6 +207,20 @@ section "gpu tests, 2 ranks sharing one GPU"
 limit 90 mpirun -np 2 -x ICEDEM_SOURCE_DIR -x OMP_NUM_THREADS=4 "$gpu_tests" --gtest_color=no 2>&1 | tee "$work/tests_np2.txt"
 rc=${PIPESTATUS[0]}
 note "gpu tests np2 (one GPU): $([ "$rc" = 0 ] && echo PASS || echo "FAIL rc=$rc")"
+
+fi
+
+if want overlap; then
+section "2 ranks on one GPU: ghost refresh overlapped with the Interior forces, and not"
+# Bohai cut in two slabs (~50,000 ghosts a side). Both ranks share the GPU,
+# so this shows the exposed communication the overlap hides, not a 2-GPU
+# speed-up.
+for ov in 0 1; do
+  ICEDEM_GPU_PROFILE=0 ICEDEM_GHOST_OVERLAP=$ov limit 120 mpirun -np 2 -x ICEDEM_GHOST_OVERLAP -x ICEDEM_GPU_PROFILE \
+    -x OMP_NUM_THREADS=4 icedem bench inputs/bohai_hybrid.toml --backend "$backend" --steps "$steps" 2>&1 \
+    | tee "$work/bench_overlap$ov.txt"
+  note "bench bohai 2 ranks one GPU, ICEDEM_GHOST_OVERLAP=$ov: $(lastnum "particle-steps/s:" < "$work/bench_overlap$ov.txt") particle-steps/s; $(grep -Eo 'rank 0 time: .*' "$work/bench_overlap$ov.txt" | tail -n 1)"
+done
 
 fi
 

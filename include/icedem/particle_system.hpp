@@ -28,6 +28,13 @@ struct PileContribution {
   double fx, fy, mz;
 };
 
+/// Which owned particles a force evaluation covers. The per-step ghost
+/// refresh overlaps the Interior part (particles that read no ghost); the
+/// Halo part follows once the ghosts have arrived. A particle's forces do
+/// not depend on the part it is computed in (each is computed alone, from
+/// the same inputs): All equals Interior followed by Halo, bit for bit.
+enum class ForcePart { All, Interior, Halo };
+
 class ParticleSystem {
  public:
   explicit ParticleSystem(int64_t global_count);
@@ -48,7 +55,12 @@ class ParticleSystem {
   virtual int nTotal() { return m_host.nTotal(); }
 
   virtual void kickDrift(const StepParams& s, double speed_mid);
-  virtual void computeForces(const StepParams& s);
+  /// Forces of the owned particles of `part` (the parts are those of the
+  /// last buildNeighbors).
+  virtual void computeForces(const StepParams& s, ForcePart part);
+  void computeForces(const StepParams& s) { computeForces(s, ForcePart::All); }
+  /// The owned particles of a part, ascending, on the host (tests, counts).
+  virtual std::vector<int32_t> forcePartList(ForcePart part);
   virtual void kick(const StepParams& s);
   /// Largest squared displacement of an owned particle since the last build.
   virtual double maxDisplacementSq();
@@ -81,27 +93,32 @@ class ParticleSystem {
   /// unpackGhosts).
   virtual void resizeGhosts(int n_ghosts);
 
-  /// Ghost refresh between rebuilds: the fields a pair evaluation reads.
+  /// Ghost records through vectors, at a rebuild (the ghost counts are new
+  /// and travel with them): the fields a pair evaluation reads.
   virtual void packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out);
   virtual void unpackGhosts(int first, const std::vector<double>& in);
 
-  // --- Ghost refresh in place, for a CUDA-aware MPI (run.cuda_aware_mpi):
-  // the buffers stay where the state is and MPI reads and writes them.
-  // Side 0 is the left neighbour, 1 the right. The CPU backend has no
-  // device: these return nullptr and the staged methods above are used.
+  // --- The per-step ghost refresh (counts fixed since the last rebuild), in
+  // buffers the backend owns and MPI reads and writes directly: host memory,
+  // or device memory for a CUDA-aware MPI (setGhostRefreshOnDevice). Side 0
+  // is the left neighbour, 1 the right. The buffers stay valid, and must
+  // stay untouched, until unpackGhostRefresh of the same side.
 
   /// True when the state lives in device memory.
   virtual bool hasDeviceState() const { return false; }
   /// True when that device memory is ordinary host memory (the CUDA
   /// emulation of the tests), so any MPI may read it.
   virtual bool deviceMemoryIsHostMemory() const { return false; }
-  /// Packs the ghost records of idx for `side` into its device buffer and
-  /// returns it, complete (the stream is synchronised).
-  virtual const double* packGhostsInPlace(int side, const std::vector<int32_t>& idx);
-  /// The device buffer that receives n ghost records from `side`.
-  virtual double* ghostReceiveBuffer(int side, int n);
-  /// Unpacks the n records of ghostReceiveBuffer(side) into ghosts from `first`.
-  virtual void unpackGhostsInPlace(int side, int first, int n);
+  /// GPU: true hands device buffers to MPI (run.cuda_aware_mpi), false
+  /// stages them through pinned host memory. CPU: host memory either way.
+  virtual void setGhostRefreshOnDevice(bool) {}
+  /// Packs the ghost records of idx for `side` and returns them, complete.
+  virtual const double* packGhostRefresh(int side, const std::vector<int32_t>& idx);
+  /// The buffer that receives n ghost records from `side`.
+  virtual double* ghostRefreshBuffer(int side, int n);
+  /// Unpacks the n records of ghostRefreshBuffer(side) into ghosts from
+  /// `first`; the GPU queues it (the Halo forces come after it in order).
+  virtual void unpackGhostRefresh(int side, int first, int n);
 
  protected:
   ParticleStore m_host;
@@ -109,6 +126,9 @@ class ParticleSystem {
   std::vector<int32_t> m_local_of_gid;  ///< dense map gid -> local index (-1 absent)
   std::vector<int32_t> m_cell, m_cell_start, m_cell_particles;
   std::vector<double> m_scratch;
+  std::vector<int32_t> m_halo_mark, m_interior_mark;      ///< MarkHaloDependent, per owned particle
+  std::vector<int32_t> m_part_list[2];                    ///< Interior, Halo particles (ascending)
+  std::vector<double> m_refresh_out[2], m_refresh_in[2];  ///< ghost refresh, per side
 };
 
 }  // namespace icedem

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "icedem/comm/communicator.hpp"
+#include "icedem/comm/halo_exchange.hpp"
 #include "icedem/comm/slab_decomposition.hpp"
 #include "icedem/config.hpp"
 #include "icedem/hcp_lattice.hpp"
@@ -93,10 +94,11 @@ class Simulation {
   /// any pair evaluation before the next rebuild can read [m].
   double ghostWidth() const { return m_model.cutoff; }
   void exchangeGhosts();
-  void updateGhosts();
-  /// Packs, exchanges and unpacks the ghost records of m_ghost_left/right
-  /// (staged); new_lists: a rebuild's, which also sizes the ghost range.
-  void exchangeGhostRecords(bool new_lists);
+  /// The per-step ghost refresh between rebuilds, in two halves: start packs
+  /// the records of m_ghost_left/right and posts the exchange, finish waits
+  /// for it and unpacks. Between them the Interior forces are computed.
+  void startGhostRefresh();
+  void finishGhostRefresh();
   StepParams stepParams() const;
   /// Gathers the pile load and this step's counts to the pile's owner, which
   /// advances the pile and broadcasts its state with the summed counts.
@@ -128,9 +130,13 @@ class Simulation {
   double m_imbalance = 1.0;
   std::vector<int32_t> m_ghost_left, m_ghost_right;  ///< owned indices sent as ghosts
   int m_ghosts_from_left = 0;
-  /// Ghost records to and from the left and right neighbours, kept between
-  /// steps so the per-step refresh allocates nothing.
+  /// A rebuild's ghost records to and from the left and right neighbours,
+  /// kept between rebuilds so they allocate only when the counts grow.
   std::vector<double> m_ghost_to_l, m_ghost_to_r, m_ghost_from_l, m_ghost_from_r;
+  std::unique_ptr<HaloExchange> m_halo;  ///< the per-step refresh in flight
+  /// Interior forces while the refresh travels (ICEDEM_GHOST_OVERLAP=0: off,
+  /// for measurements; the results are the same bit for bit).
+  bool m_overlap_ghosts = true;
   StepTimers m_timers;
 };
 

@@ -1,6 +1,8 @@
 #include "icedem/comm/communicator.hpp"
 
 #include <mpi.h>
+
+#include "icedem/comm/halo_exchange.hpp"
 #if __has_include(<mpi-ext.h>)
 #include <mpi-ext.h>  // Open MPI: MPIX_Query_cuda_support
 #endif
@@ -167,27 +169,11 @@ void Communicator::neighborExchange(const std::vector<double>& to_left,
   MPI_Waitall(4, req, MPI_STATUSES_IGNORE);
   from_left.resize(left == MPI_PROC_NULL ? 0 : static_cast<size_t>(gl));
   from_right.resize(right == MPI_PROC_NULL ? 0 : static_cast<size_t>(gr));
-  neighborExchange(to_left.data(), static_cast<int>(to_left.size()), to_right.data(),
-                   static_cast<int>(to_right.size()), from_left.data(),
-                   static_cast<int>(from_left.size()), from_right.data(),
-                   static_cast<int>(from_right.size()));
-}
-
-void Communicator::neighborExchange(const double* to_left, int n_to_left, const double* to_right,
-                                    int n_to_right, double* from_left, int n_from_left,
-                                    double* from_right, int n_from_right) const {
-  const int left = m_rank > 0 ? m_rank - 1 : MPI_PROC_NULL;
-  const int right = m_rank + 1 < m_size ? m_rank + 1 : MPI_PROC_NULL;
-  MPI_Request req[4];
-  MPI_Irecv(from_left, left == MPI_PROC_NULL ? 0 : n_from_left, MPI_DOUBLE, left, 15,
-            MPI_COMM_WORLD, &req[0]);
-  MPI_Irecv(from_right, right == MPI_PROC_NULL ? 0 : n_from_right, MPI_DOUBLE, right, 16,
-            MPI_COMM_WORLD, &req[1]);
-  MPI_Isend(to_left, left == MPI_PROC_NULL ? 0 : n_to_left, MPI_DOUBLE, left, 16, MPI_COMM_WORLD,
-            &req[2]);
-  MPI_Isend(to_right, right == MPI_PROC_NULL ? 0 : n_to_right, MPI_DOUBLE, right, 15,
-            MPI_COMM_WORLD, &req[3]);
-  MPI_Waitall(4, req, MPI_STATUSES_IGNORE);
+  HaloExchange h(*this);
+  h.start(to_left.data(), static_cast<int>(to_left.size()), to_right.data(),
+          static_cast<int>(to_right.size()), from_left.data(), static_cast<int>(from_left.size()),
+          from_right.data(), static_cast<int>(from_right.size()));
+  h.finish();
 }
 
 bool Communicator::cudaAware() {

@@ -19,9 +19,24 @@ void ParticleSystem::kickDrift(const StepParams& s, double speed_mid) {
   forEachHost(v.n_owned, KickDrift{v, s, speed_mid});
 }
 
-void ParticleSystem::computeForces(const StepParams& s) {
+void ParticleSystem::computeForces(const StepParams& s, ForcePart part) {
   ParticleView v = m_host.view();
-  forEachHost(v.n_owned, ComputeForces{v, s});
+  if (part == ForcePart::All) {
+    forEachHost(v.n_owned, ComputeForces{v, s});
+    return;
+  }
+  const std::vector<int32_t>& list = m_part_list[part == ForcePart::Interior ? 0 : 1];
+  forEachHost(static_cast<int>(list.size()),
+              OverList<ComputeForces>{list.data(), ComputeForces{v, s}});
+}
+
+std::vector<int32_t> ParticleSystem::forcePartList(ForcePart part) {
+  if (part == ForcePart::All) {
+    std::vector<int32_t> all(static_cast<size_t>(nOwned()));
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int32_t>(i);
+    return all;
+  }
+  return m_part_list[part == ForcePart::Interior ? 0 : 1];
 }
 
 void ParticleSystem::kick(const StepParams& s) {
@@ -103,6 +118,12 @@ int64_t ParticleSystem::buildNeighbors(const NeighborBuild& nb) {
   g.cell_particles = m_cell_particles.data();
   forEachHost(v.n_owned, BuildNeighbors{v, g, cutoff * cutoff});
   forEachHost(v.n_owned, RebuildAllowance{v, g, nb});
+  const size_t no = static_cast<size_t>(v.n_owned);
+  m_halo_mark.resize(no);
+  m_interior_mark.resize(no);
+  forEachHost(v.n_owned, MarkHaloDependent{v, m_halo_mark.data(), m_interior_mark.data()});
+  for (std::vector<int32_t>& l : m_part_list) l.clear();
+  for (size_t i = 0; i < no; ++i) m_part_list[m_halo_mark[i]].push_back(static_cast<int32_t>(i));
   int64_t over = 0;
   for (int i = 0; i < v.n_owned; ++i) over += v.overflow[i];
   return over;
@@ -163,11 +184,20 @@ void ParticleSystem::packGhosts(const std::vector<int32_t>& idx, std::vector<dou
   forEachHost(static_cast<int>(idx.size()), PackGhosts{m_host.view(), idx.data(), out.data()});
 }
 
-const double* ParticleSystem::packGhostsInPlace(int, const std::vector<int32_t>&) {
-  return nullptr;
+const double* ParticleSystem::packGhostRefresh(int side, const std::vector<int32_t>& idx) {
+  packGhosts(idx, m_refresh_out[side & 1]);
+  return m_refresh_out[side & 1].data();
 }
-double* ParticleSystem::ghostReceiveBuffer(int, int) { return nullptr; }
-void ParticleSystem::unpackGhostsInPlace(int, int, int) {}
+
+double* ParticleSystem::ghostRefreshBuffer(int side, int n) {
+  std::vector<double>& in = m_refresh_in[side & 1];
+  in.resize(static_cast<size_t>(n) * kGhostRecordWords);
+  return in.data();
+}
+
+void ParticleSystem::unpackGhostRefresh(int side, int first, int n) {
+  forEachHost(n, UnpackGhosts{m_host.view(), first, m_refresh_in[side & 1].data()});
+}
 
 void ParticleSystem::unpackGhosts(int first, const std::vector<double>& in) {
   const int n = static_cast<int>(in.size() / kGhostRecordWords);

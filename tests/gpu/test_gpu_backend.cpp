@@ -258,6 +258,16 @@ TEST(GpuBackend, NeighbourListsAndFirstForcesMatchCpu) {
     }
   }
   EXPECT_EQ(comm.sumAll(static_cast<int64_t>(bad)), 0) << "neighbour lists or bond partners differ";
+  // The force parts (computed while the ghosts travel, and after): the same
+  // particles as the CPU's, whose partition tests/mpi checks.
+  for (ForcePart part : {ForcePart::Interior, ForcePart::Halo}) {
+    const bool same = gpu.particles().forcePartList(part) == cpu.particles().forcePartList(part);
+    EXPECT_FALSE(comm.anyAll(!same)) << "force part " << static_cast<int>(part) << " differs";
+  }
+  const int64_t halo =
+      comm.sumAll(static_cast<int64_t>(gpu.particles().forcePartList(ForcePart::Halo).size()));
+  EXPECT_EQ(halo > 0, comm.size() > 1)
+      << halo << " particles read ghosts on " << comm.size() << " ranks";
   Rel rel[kGroups];
   std::string why;
   const bool ok = compareStates(a, b, rel, why);

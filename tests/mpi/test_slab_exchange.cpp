@@ -13,6 +13,7 @@
 #include "icedem/comm/communicator.hpp"
 #include "icedem/config.hpp"
 #include "icedem/kernels/pack.hpp"
+#include "icedem/particle_view.hpp"
 #include "icedem/simulation.hpp"
 
 using namespace icedem;
@@ -161,6 +162,73 @@ TEST(SlabExchange, MigratedParticlesKeepBondsAndContactHistory) {
   }
   EXPECT_FALSE(comm.anyAll(!ok)) << "contact histories differ between the two sides";
   EXPECT_GT(comm.sumAll(pairs), 0) << "no contact history to compare";
+}
+
+TEST(SlabExchange, ForcePartsSplitOwnedParticlesAtTheGhosts) {
+  // The per-step ghost refresh overlaps the Interior forces: every owned
+  // particle must be in exactly one part, and no Interior particle may read
+  // a ghost (a listed neighbour or an intact bond partner beyond the owned
+  // range), or its forces would use last step's ghost positions. Histories
+  // equal on 1, 2 and 3 ranks (history_equality.sh) then follow.
+  const Communicator comm = Communicator::world();
+  RunOptions ro;
+  ro.write_history = false;
+  ro.progress = false;
+  Simulation sim(smallCase(), comm, ro);
+  sim.setup();
+  cutThroughCrushingZone(sim);
+  // 0.026 s: the sheet at the pile for ~15 ms, bonds across the cut broken,
+  // so some particles read a ghost through a contact alone.
+  for (int k = 0; k < 2000; ++k) sim.step();
+  ParticleSystem& ps = sim.particles();
+  const std::vector<int32_t> interior = ps.forcePartList(ForcePart::Interior);
+  const std::vector<int32_t> halo = ps.forcePartList(ForcePart::Halo);
+  const ParticleView v = ps.host().view();
+  std::vector<int> seen(static_cast<size_t>(v.n_owned), 0);
+  bool ascending =
+      std::is_sorted(interior.begin(), interior.end()) && std::is_sorted(halo.begin(), halo.end());
+  int64_t ghost_by_contact_only = 0;  // read a ghost neighbour, no ghost bond partner
+  auto readsGhost = [&](int i) {
+    bool bond = false, nbr = false;
+    for (int k = 0; k < kMaxBonds; ++k) {
+      const int slot = bondSlot(v, i, k);
+      if (v.bond_status[slot] == kBondIntact && v.bond_local[slot] >= v.n_owned) bond = true;
+    }
+    for (int k = 0; k < v.nbr_count[i]; ++k)
+      if (v.nbr[neighborSlot(v, i, k)] >= v.n_owned) nbr = true;
+    if (nbr && !bond) ++ghost_by_contact_only;
+    return bond || nbr;
+  };
+  int64_t interior_reading_ghosts = 0, halo_not_reading = 0;
+  for (int32_t i : interior) {
+    ++seen[static_cast<size_t>(i)];
+    if (readsGhost(i)) ++interior_reading_ghosts;
+  }
+  for (int32_t i : halo) {
+    ++seen[static_cast<size_t>(i)];
+    if (!readsGhost(i)) ++halo_not_reading;
+  }
+  const bool partition = std::all_of(seen.begin(), seen.end(), [](int c) { return c == 1; });
+  EXPECT_FALSE(comm.anyAll(!partition)) << "a particle is in no part or in both";
+  EXPECT_FALSE(comm.anyAll(!ascending));
+  EXPECT_EQ(comm.sumAll(interior_reading_ghosts), 0);
+  // Halo holds exactly the particles that read ghosts (none on one rank).
+  EXPECT_EQ(comm.sumAll(halo_not_reading), 0);
+  const int64_t halo_total = comm.sumAll(static_cast<int64_t>(halo.size()));
+  if (comm.size() == 1) {
+    EXPECT_EQ(halo_total, 0);
+  } else {
+    // Every rank has a neighbour, hence ghosts its particles read, and the
+    // outer slabs (wider than two ghost widths here) have interior ones.
+    EXPECT_FALSE(comm.anyAll(halo.empty())) << "a rank has no particle reading its ghosts";
+    if (comm.rank() == 0 || comm.rank() == comm.size() - 1) {
+      EXPECT_FALSE(interior.empty());
+    }
+    // In the intact lattice every ghost neighbour is also a bond partner;
+    // the check must also have seen particles that read a ghost through a
+    // broken bond's neighbour alone.
+    EXPECT_GT(comm.sumAll(ghost_by_contact_only), 0);
+  }
 }
 
 TEST(SlabExchange, TooManyRanksIsAnErrorBeforeAnyWork) {

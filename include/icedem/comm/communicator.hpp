@@ -52,15 +52,12 @@ class Communicator {
   /// Sends send[r] to rank r; returns what every rank sent here, in rank order.
   std::vector<double> alltoallv(const std::vector<std::vector<double>>& send) const;
   /// Exchanges with the left (rank-1) and right (rank+1) neighbours; a side
-  /// without neighbour sends and receives nothing.
+  /// without neighbour sends and receives nothing. Sizes travel first, so
+  /// the receiver needs not know them (the rebuild's ghost lists); with
+  /// sizes known on both sides, HaloExchange does it without that round
+  /// and can overlap it with computation.
   void neighborExchange(const std::vector<double>& to_left, const std::vector<double>& to_right,
                         std::vector<double>& from_left, std::vector<double>& from_right) const;
-  /// The same with counts known on both sides (the per-step ghost refresh)
-  /// and raw buffers, which may be device memory when the MPI library is
-  /// CUDA-aware (cudaAware()).
-  void neighborExchange(const double* to_left, int n_to_left, const double* to_right,
-                        int n_to_right, double* from_left, int n_from_left, double* from_right,
-                        int n_from_right) const;
   /// True when this MPI library says it accepts CUDA device buffers
   /// (Open MPI's MPIX_Query_cuda_support; false where it cannot tell).
   static bool cudaAware();

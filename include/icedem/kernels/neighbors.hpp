@@ -216,4 +216,36 @@ struct ResolveBondPartners {
   }
 };
 
+/// Whether an owned particle's forces read a ghost: an intact bond partner
+/// or a listed neighbour beyond the owned range. Those particles wait for
+/// the per-step ghost refresh; the others' forces are computed while it
+/// travels (Simulation::step). Marked after BuildNeighbors; bonds that
+/// break later only remove reads, so the marks stay valid to the next build.
+struct MarkHaloDependent {
+  ParticleView p;
+  int32_t* halo;      ///< [n_owned] 1: reads a ghost
+  int32_t* interior;  ///< [n_owned] 1 - halo
+  ICEDEM_HD void operator()(int i) const {
+    int dep = 0;
+    for (int k = 0; k < kMaxBonds; ++k) {
+      const int slot = bondSlot(p, i, k);
+      if (p.bond_status[slot] == kBondIntact && p.bond_local[slot] >= p.n_owned) dep = 1;
+    }
+    const int nn = p.nbr_count[i];
+    for (int k = 0; k < nn; ++k)
+      if (p.nbr[neighborSlot(p, i, k)] >= p.n_owned) dep = 1;
+    halo[i] = dep;
+    interior[i] = 1 - dep;
+  }
+};
+
+/// A per-particle body run over a list of particle indices (one part of the
+/// owned particles: ForcePart).
+template <class Body>
+struct OverList {
+  const int32_t* list;
+  Body body;
+  ICEDEM_HD void operator()(int k) const { body(list[k]); }
+};
+
 }  // namespace icedem
