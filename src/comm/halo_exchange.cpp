@@ -22,9 +22,8 @@ void HaloExchange::start(const double* to_left, int n_to_left, const double* to_
                          int n_from_right) {
   if (m_in_flight)
     throw std::logic_error("HaloExchange::start: the previous exchange was not finished");
-  // Receives first, so an eager send finds its buffer posted. Tags: 15
-  // travels rightwards, 16 leftwards (a rank's two neighbours may be one
-  // rank on a periodic cut some day; distinct tags keep the sides apart).
+  // Receives first, so an eager send finds its buffer posted. Tag 15
+  // travels rightwards, 16 leftwards.
   MPI_Irecv(from_left, m_left == MPI_PROC_NULL ? 0 : n_from_left, MPI_DOUBLE, m_left, 15,
             MPI_COMM_WORLD, &m_req->r[0]);
   MPI_Irecv(from_right, m_right == MPI_PROC_NULL ? 0 : n_from_right, MPI_DOUBLE, m_right, 16,
