@@ -26,6 +26,14 @@ Config smallCase() {
   return c;
 }
 
+/// No history file, no progress lines.
+RunOptions quiet() {
+  RunOptions ro;
+  ro.write_history = false;
+  ro.progress = false;
+  return ro;
+}
+
 /// Rows (gid, partner, status, state words) of every intact-or-broken bond
 /// slot on this rank, gathered to rank 0.
 std::vector<double> bondRows(Simulation& sim) {
@@ -82,10 +90,7 @@ void cutThroughCrushingZone(Simulation& sim) {
 
 TEST(SlabExchange, StraddlingBondsBreakIdenticallyOnBothSides) {
   const Communicator comm = Communicator::world();
-  RunOptions ro;
-  ro.write_history = false;
-  ro.progress = false;
-  Simulation sim(smallCase(), comm, ro);
+  Simulation sim(smallCase(), comm, quiet());
   sim.setup();
   cutThroughCrushingZone(sim);
   int64_t straddling_broken = 0;
@@ -120,11 +125,8 @@ TEST(SlabExchange, StraddlingBondsBreakIdenticallyOnBothSides) {
 
 TEST(SlabExchange, MigratedParticlesKeepBondsAndContactHistory) {
   const Communicator comm = Communicator::world();
-  RunOptions ro;
-  ro.write_history = false;
-  ro.progress = false;
   Config c = smallCase();
-  Simulation sim(c, comm, ro);
+  Simulation sim(c, comm, quiet());
   sim.setup();
   // Fixed cuts while the sheet drifts at 1 m/s: every particle near a cut
   // crosses it within a few hundred steps.
@@ -171,10 +173,7 @@ TEST(SlabExchange, ForcePartsSplitOwnedParticlesAtTheGhosts) {
   // range), or its forces would use last step's ghost positions. Histories
   // equal on 1, 2 and 3 ranks (history_equality.sh) then follow.
   const Communicator comm = Communicator::world();
-  RunOptions ro;
-  ro.write_history = false;
-  ro.progress = false;
-  Simulation sim(smallCase(), comm, ro);
+  Simulation sim(smallCase(), comm, quiet());
   sim.setup();
   cutThroughCrushingZone(sim);
   // 0.026 s: the sheet at the pile for ~15 ms, bonds across the cut broken,
