@@ -224,15 +224,20 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The force kernel's launch by default (docs/benchmarks.md, GPU section):
-// threads per block, blocks per multiprocessor at most (0: no cap), the
-// shared-memory carveout in percent (-1: the driver's choice). Measured on
-// an H100 (Bohai, 166 registers a thread): 192 threads and one block per SM
-// (6 resident warps, each with more L1 for its bond slots) ran the force
-// kernel in 3.1 ms against 4.9 ms for 128 threads uncapped (12 warps, L1 hit
-// rate 45% -> 67%, DRAM traffic 13.5 -> 4.6 kB a particle).
-constexpr int kForceBlockDefault = 192;
-constexpr int kForceBlocksPerSmDefault = 1;
+// The force kernel's launch by default (docs/benchmarks.md, GPU section).
+// With the slot-major layout every slot access is coalesced and the kernel
+// is latency-bound: more resident warps pay, even at the price of spills.
+// Measured on an H100 (Bohai, 2026-12-15): __launch_bounds__(128, 4), at
+// most 128 registers a thread and 16 warps per SM, 1.33 ms; 128 threads
+// without bounds (162 registers, 12 warps) 1.50 ms; 192 threads and one
+// block per SM (the best of the particle-major layout) 2.54 ms.
+// kForceBoundsDefault: minimum resident blocks of 128 threads per SM
+// (4, 5 or 6), 0: no launch bounds, the LaunchShape below.
+constexpr int kForceBoundsDefault = 4;
+// Without bounds: threads per block, blocks per multiprocessor at most (0:
+// no cap), the shared-memory carveout in percent (-1: the driver's choice).
+constexpr int kForceBlockDefault = 128;
+constexpr int kForceBlocksPerSmDefault = 0;
 constexpr int kForceCarveoutDefault = -1;
 
 enum Method {
@@ -321,8 +326,8 @@ struct ParticleSystemGPU::Device {
   double to_host_s = 0, to_device_s = 0, sync_bytes = 0;
   long long copies_to_host = 0, copies_to_device = 0;
   bool profile = false;
-  bool capped_forces = false;  ///< ICEDEM_GPU_FORCE_CAPPED: force kernel at <= 128 registers
-  LaunchShape force_shape;     ///< ICEDEM_GPU_FORCE_BLOCK / _BLOCKS_PER_SM / _CARVEOUT
+  int force_bounds = kForceBoundsDefault;  ///< ICEDEM_GPU_FORCE_BOUNDS (0: force_shape)
+  LaunchShape force_shape;                 ///< ICEDEM_GPU_FORCE_BLOCK / _BLOCKS_PER_SM / _CARVEOUT
   double method_s[kMethods] = {};
   long long method_calls[kMethods] = {};
 
@@ -478,7 +483,15 @@ ParticleSystemGPU::ParticleSystemGPU(int64_t global_count, int device)
   ICEDEM_CUDA_CHECK(cudaStreamCreateWithFlags(&d.stream, cudaStreamNonBlocking));
   d.phys = envFlag("ICEDEM_GPU_FMAD") ? &gpu::physicsFma() : &gpu::physicsExact();
   d.profile = envFlag("ICEDEM_GPU_PROFILE");
-  d.capped_forces = envFlag("ICEDEM_GPU_FORCE_CAPPED");
+  if (const char* b = std::getenv("ICEDEM_GPU_FORCE_BOUNDS")) {
+    const std::string v = b;
+    if (v != "0" && v != "4" && v != "5" && v != "6")
+      throw std::runtime_error("ICEDEM_GPU_FORCE_BOUNDS = \"" + v +
+                               "\": must be 0 (no launch bounds) or 4, 5, 6 (resident blocks of "
+                               "128 threads per multiprocessor); unset it for the default (" +
+                               std::to_string(kForceBoundsDefault) + ")");
+    d.force_bounds = std::stoi(v);
+  }
   // The force kernel's launch (docs/gpu.md, measured in docs/benchmarks.md).
   d.force_shape.block = kForceBlockDefault;
   d.force_shape.max_grid = kForceBlocksPerSmDefault * d.prop.multiProcessorCount;
@@ -507,11 +520,10 @@ ParticleSystemGPU::~ParticleSystemGPU() {
   Device& d = *m_d;
   if (d.profile) {
     std::fprintf(stderr,
-                 "gpu profile: device %d (%s), physics %s, force kernel %s, block %d, grid cap %d, "
-                 "carveout %d\n",
-                 d.device, d.prop.name, d.phys->name,
-                 d.capped_forces ? "capped at 128 registers" : "uncapped",
-                 d.capped_forces ? 128 : d.force_shape.block, d.force_shape.max_grid,
+                 "gpu profile: device %d (%s), physics %s, force kernel launch bounds (128, %d), "
+                 "block %d, grid cap %d, carveout %d\n",
+                 d.device, d.prop.name, d.phys->name, d.force_bounds,
+                 d.force_bounds > 0 ? 128 : d.force_shape.block, d.force_shape.max_grid,
                  d.force_shape.carveout);
     std::fprintf(stderr, "gpu profile: %-18s %9s %11s %11s\n", "method", "calls", "total [s]",
                  "mean [us]");
@@ -703,8 +715,8 @@ void ParticleSystemGPU::computeForces(const StepParams& s, ForcePart part) {
     if (n == 0) return;
     list = d.part_list[k].p;
   }
-  if (d.capped_forces)
-    d.phys->computeForcesCapped(d.v, s, list, n, d.stream);
+  if (d.force_bounds > 0)
+    d.phys->computeForcesBounded(d.v, s, d.force_bounds, list, n, d.stream);
   else
     d.phys->computeForces(d.v, s, d.force_shape, list, n, d.stream);
 }

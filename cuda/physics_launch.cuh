@@ -27,10 +27,11 @@ struct PhysicsLaunchers {
   /// \param shape  block, grid cap and L1 carveout (ICEDEM_GPU_FORCE_*; docs/gpu.md)
   void (*computeForces)(const ParticleView& v, const StepParams& s, const LaunchShape& shape,
                         const int32_t* list, int n, cudaStream_t st);
-  /// At most 128 registers a thread, blocks of 128 (4 blocks per
-  /// multiprocessor instead of 3): ICEDEM_GPU_FORCE_CAPPED=1.
-  void (*computeForcesCapped)(const ParticleView& v, const StepParams& s, const int32_t* list,
-                              int n, cudaStream_t st);
+  /// The same with __launch_bounds__(128, min_blocks), min_blocks 4, 5 or
+  /// 6: at most 128, 102 or 85 registers a thread, for more resident warps
+  /// (ICEDEM_GPU_FORCE_BOUNDS; the default, docs/gpu.md).
+  void (*computeForcesBounded)(const ParticleView& v, const StepParams& s, int min_blocks,
+                               const int32_t* list, int n, cudaStream_t st);
   void (*kick)(const ParticleView& v, const StepParams& s, cudaStream_t st);
   /// out[i] = squared displacement since the last build, i < n_owned.
   void (*displacementSq)(const ParticleView& v, double* out, cudaStream_t st);

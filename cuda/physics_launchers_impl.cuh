@@ -29,8 +29,8 @@ Local<Body> local(const Body& b) {
   return Local<Body>{b};
 }
 
-// 128 threads for the neighbour build and the register-capped force
-// variant (the force kernel's own shape is a LaunchShape: see
+// 128 threads for the neighbour build and the force kernel with launch
+// bounds (without them the force kernel runs at a LaunchShape: see
 // particle_system_gpu.cu).
 constexpr int kForceBlock = 128;
 
@@ -47,13 +47,27 @@ void computeForcesLaunch(const ParticleView& v, const StepParams& s, const Launc
   else
     forEachDevice(n, local(OverList<ComputeForces>{list, ComputeForces{v, s}}), st, shape);
 }
-void computeForcesCappedLaunch(const ParticleView& v, const StepParams& s, const int32_t* list,
-                               int n, cudaStream_t st) {
+template <int MinBlocks>
+void forcesBounded(const ParticleView& v, const StepParams& s, const int32_t* list, int n,
+                   cudaStream_t st) {
   if (!list)
-    forEachDeviceBounded<kForceBlock, 4>(v.n_owned, local(ComputeForces{v, s}), st);
+    forEachDeviceBounded<kForceBlock, MinBlocks>(v.n_owned, local(ComputeForces{v, s}), st);
   else
-    forEachDeviceBounded<kForceBlock, 4>(
+    forEachDeviceBounded<kForceBlock, MinBlocks>(
         n, local(OverList<ComputeForces>{list, ComputeForces{v, s}}), st);
+}
+void computeForcesBoundedLaunch(const ParticleView& v, const StepParams& s, int min_blocks,
+                                const int32_t* list, int n, cudaStream_t st) {
+  switch (min_blocks) {
+    case 5:
+      forcesBounded<5>(v, s, list, n, st);
+      break;
+    case 6:
+      forcesBounded<6>(v, s, list, n, st);
+      break;
+    default:
+      forcesBounded<4>(v, s, list, n, st);
+  }
 }
 void kickLaunch(const ParticleView& v, const StepParams& s, cudaStream_t st) {
   forEachDevice(v.n_owned, local(Kick{v, s}), st);
@@ -76,10 +90,15 @@ void rebuildAllowanceLaunch(const ParticleView& v, const CellGridView& g, const 
 }  // namespace
 
 const PhysicsLaunchers& ICEDEM_PHYSICS_GETTER() {
-  static const PhysicsLaunchers launchers{
-      ICEDEM_PHYSICS_NAME,       kickDriftLaunch,      computeForcesLaunch,
-      computeForcesCappedLaunch, kickLaunch,           displacementSqLaunch,
-      cellIndexLaunch,           buildNeighborsLaunch, rebuildAllowanceLaunch};
+  static const PhysicsLaunchers launchers{ICEDEM_PHYSICS_NAME,
+                                          kickDriftLaunch,
+                                          computeForcesLaunch,
+                                          computeForcesBoundedLaunch,
+                                          kickLaunch,
+                                          displacementSqLaunch,
+                                          cellIndexLaunch,
+                                          buildNeighborsLaunch,
+                                          rebuildAllowanceLaunch};
   return launchers;
 }
 

@@ -44,6 +44,15 @@ Simulation::Simulation(const Config& c, const Communicator& comm, RunOptions opt
   m_system = makeParticleSystem(m_config, m_lattice.count(), m_comm);
   m_system->setGhostRefreshOnDevice(c.run.cuda_aware_mpi);
   m_halo = std::make_unique<HaloExchange>(m_comm);
+#ifdef ICEDEM_HAVE_CUDA
+  // Ranks sharing a GPU: measured on one H100 shared by 2 ranks (Bohai),
+  // the two force launches of the overlap cost 15 % (the ranks' kernels are
+  // time-sliced, so there is nothing to overlap with); one rank per GPU is
+  // what it is for (docs/benchmarks.md).
+  if (m_system->hasDeviceState() && !m_system->deviceMemoryIsHostMemory() &&
+      m_comm.localSize() > gpuDeviceCount())
+    m_overlap_ghosts = false;
+#endif
   if (const char* e = std::getenv("ICEDEM_GHOST_OVERLAP")) m_overlap_ghosts = std::string(e) != "0";
   if (c.run.cuda_aware_mpi) {
     if (!m_system->hasDeviceState())

@@ -134,8 +134,9 @@ class Simulation {
   /// kept between rebuilds so they allocate only when the counts grow.
   std::vector<double> m_ghost_to_l, m_ghost_to_r, m_ghost_from_l, m_ghost_from_r;
   std::unique_ptr<HaloExchange> m_halo;  ///< the per-step refresh in flight
-  /// Interior forces while the refresh travels (ICEDEM_GHOST_OVERLAP=0: off,
-  /// for measurements; the results are the same bit for bit).
+  /// Interior forces while the refresh travels; off where ranks share a
+  /// GPU. ICEDEM_GHOST_OVERLAP=0 or 1 decides (measurements; the results
+  /// are the same bit for bit either way).
   bool m_overlap_ghosts = true;
   StepTimers m_timers;
 };
