@@ -327,7 +327,8 @@ struct ParticleSystemGPU::Device {
   long long copies_to_host = 0, copies_to_device = 0;
   bool profile = false;
   int force_bounds = kForceBoundsDefault;  ///< ICEDEM_GPU_FORCE_BOUNDS (0: force_shape)
-  LaunchShape force_shape;                 ///< ICEDEM_GPU_FORCE_BLOCK / _BLOCKS_PER_SM / _CARVEOUT
+  bool force_split = false;  ///< ICEDEM_GPU_FORCE_SPLIT: bond and contact halves as two kernels
+  LaunchShape force_shape;   ///< ICEDEM_GPU_FORCE_BLOCK / _BLOCKS_PER_SM / _CARVEOUT
   double method_s[kMethods] = {};
   long long method_calls[kMethods] = {};
 
@@ -483,6 +484,7 @@ ParticleSystemGPU::ParticleSystemGPU(int64_t global_count, int device)
   ICEDEM_CUDA_CHECK(cudaStreamCreateWithFlags(&d.stream, cudaStreamNonBlocking));
   d.phys = envFlag("ICEDEM_GPU_FMAD") ? &gpu::physicsFma() : &gpu::physicsExact();
   d.profile = envFlag("ICEDEM_GPU_PROFILE");
+  d.force_split = envFlag("ICEDEM_GPU_FORCE_SPLIT");
   if (const char* b = std::getenv("ICEDEM_GPU_FORCE_BOUNDS")) {
     const std::string v = b;
     if (v != "0" && v != "4" && v != "5" && v != "6")
@@ -520,9 +522,10 @@ ParticleSystemGPU::~ParticleSystemGPU() {
   Device& d = *m_d;
   if (d.profile) {
     std::fprintf(stderr,
-                 "gpu profile: device %d (%s), physics %s, force kernel launch bounds (128, %d), "
+                 "gpu profile: device %d (%s), physics %s, force kernel launch bounds (128, %d)%s, "
                  "block %d, grid cap %d, carveout %d\n",
                  d.device, d.prop.name, d.phys->name, d.force_bounds,
+                 d.force_split && d.force_bounds > 0 ? " split in two" : "",
                  d.force_bounds > 0 ? 128 : d.force_shape.block, d.force_shape.max_grid,
                  d.force_shape.carveout);
     std::fprintf(stderr, "gpu profile: %-18s %9s %11s %11s\n", "method", "calls", "total [s]",
@@ -716,7 +719,7 @@ void ParticleSystemGPU::computeForces(const StepParams& s, ForcePart part) {
     list = d.part_list[k].p;
   }
   if (d.force_bounds > 0)
-    d.phys->computeForcesBounded(d.v, s, d.force_bounds, list, n, d.stream);
+    d.phys->computeForcesBounded(d.v, s, d.force_bounds, d.force_split, list, n, d.stream);
   else
     d.phys->computeForces(d.v, s, d.force_shape, list, n, d.stream);
 }

@@ -29,9 +29,10 @@ struct PhysicsLaunchers {
                         const int32_t* list, int n, cudaStream_t st);
   /// The same with __launch_bounds__(128, min_blocks), min_blocks 4, 5 or
   /// 6: at most 128, 102 or 85 registers a thread, for more resident warps
-  /// (ICEDEM_GPU_FORCE_BOUNDS; the default, docs/gpu.md).
+  /// (ICEDEM_GPU_FORCE_BOUNDS; the default, docs/gpu.md). split: the bond
+  /// and the contact half as two kernels (ICEDEM_GPU_FORCE_SPLIT).
   void (*computeForcesBounded)(const ParticleView& v, const StepParams& s, int min_blocks,
-                               const int32_t* list, int n, cudaStream_t st);
+                               bool split, const int32_t* list, int n, cudaStream_t st);
   void (*kick)(const ParticleView& v, const StepParams& s, cudaStream_t st);
   /// out[i] = squared displacement since the last build, i < n_owned.
   void (*displacementSq)(const ParticleView& v, double* out, cudaStream_t st);

@@ -47,28 +47,40 @@ void computeForcesLaunch(const ParticleView& v, const StepParams& s, const Launc
   else
     forEachDevice(n, local(OverList<ComputeForces>{list, ComputeForces{v, s}}), st, shape);
 }
-template <int MinBlocks>
-void forcesBounded(const ParticleView& v, const StepParams& s, const int32_t* list, int n,
-                   cudaStream_t st) {
+template <int MinBlocks, class Body>
+void boundedOver(const ParticleView& v, const Body& body, const int32_t* list, int n,
+                 cudaStream_t st) {
   if (!list)
-    forEachDeviceBounded<kForceBlock, MinBlocks>(v.n_owned, local(ComputeForces{v, s}), st);
+    forEachDeviceBounded<kForceBlock, MinBlocks>(v.n_owned, local(body), st);
   else
-    forEachDeviceBounded<kForceBlock, MinBlocks>(
-        n, local(OverList<ComputeForces>{list, ComputeForces{v, s}}), st);
+    forEachDeviceBounded<kForceBlock, MinBlocks>(n, local(OverList<Body>{list, body}), st);
+}
+// split: the bond half and the contact half as two kernels, in that order
+// on the stream (the same sums, fewer registers each).
+template <int MinBlocks>
+void forcesBounded(const ParticleView& v, const StepParams& s, bool split, const int32_t* list,
+                   int n, cudaStream_t st) {
+  if (!split) {
+    boundedOver<MinBlocks>(v, ComputeForces{v, s}, list, n, st);
+    return;
+  }
+  boundedOver<MinBlocks>(v, BondForceSum{v, s}, list, n, st);
+  boundedOver<MinBlocks>(v, ContactForceSum{v, s}, list, n, st);
 }
 void computeForcesBoundedLaunch(const ParticleView& v, const StepParams& s, int min_blocks,
-                                const int32_t* list, int n, cudaStream_t st) {
+                                bool split, const int32_t* list, int n, cudaStream_t st) {
   switch (min_blocks) {
     case 5:
-      forcesBounded<5>(v, s, list, n, st);
+      forcesBounded<5>(v, s, split, list, n, st);
       break;
     case 6:
-      forcesBounded<6>(v, s, list, n, st);
+      forcesBounded<6>(v, s, split, list, n, st);
       break;
     default:
-      forcesBounded<4>(v, s, list, n, st);
+      forcesBounded<4>(v, s, split, list, n, st);
   }
 }
+
 void kickLaunch(const ParticleView& v, const StepParams& s, cudaStream_t st) {
   forEachDevice(v.n_owned, local(Kick{v, s}), st);
 }

@@ -164,15 +164,18 @@ best_env=()
 if want bench; then
 section "benchmarks on the GPU (double precision): force-kernel launch shapes"
 # NAME:BOUNDS[:BLOCK:BLOCKS_PER_SM:CARVEOUT]. BOUNDS 4, 5, 6: the force
-# kernel with __launch_bounds__(128, BOUNDS) (the rest is not used); 0: no
-# bounds, BLOCK threads, at most BLOCKS_PER_SM blocks per SM (0 = no cap),
-# CARVEOUT percent (-1 = the driver's).
-shapes="${GPU_CHECK_SHAPES:-lb4:4 lb5:5 lb6:6 b128:0:128:0:-1 b64:0:64:0:-1}"
+# kernel with __launch_bounds__(128, BOUNDS) (the rest is not used); 4s, 5s,
+# 6s: the same split in a bond and a contact kernel; 0: no bounds, BLOCK
+# threads, at most BLOCKS_PER_SM blocks per SM (0 = no cap), CARVEOUT
+# percent (-1 = the driver's).
+shapes="${GPU_CHECK_SHAPES:-lb4:4 lb5:5 lb4s:4s lb5s:5s lb6s:6s b128:0:128:0:-1}"
 [ "$dry" = 1 ] && shapes="lb4:4 b128:0:128:0:-1"
 best_ps=0; best_name=""
 for sh in $shapes; do
   IFS=: read -r nm lb bl gs co <<< "$sh"
-  shape_env=(ICEDEM_GPU_FORCE_BOUNDS="$lb")
+  shape_env=(ICEDEM_GPU_FORCE_BOUNDS="${lb%s}")
+  # Explicit 0/1: bench() puts the best shape so far before these.
+  if [ "${lb%s}" != "$lb" ]; then shape_env+=(ICEDEM_GPU_FORCE_SPLIT=1); else shape_env+=(ICEDEM_GPU_FORCE_SPLIT=0); fi
   [ "$lb" = 0 ] && shape_env+=(ICEDEM_GPU_FORCE_BLOCK="$bl" ICEDEM_GPU_FORCE_BLOCKS_PER_SM="$gs"
                                ICEDEM_GPU_FORCE_CARVEOUT="$co")
   bench "bohai_$nm" inputs/bohai_hybrid.toml "$steps" ICEDEM_GPU_FMAD=0 "${shape_env[@]}"

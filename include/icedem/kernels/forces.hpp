@@ -98,7 +98,12 @@ ICEDEM_HD ICEDEM_INLINE PairKinematics pairKinematics(const ParticleView& p, int
   return k;
 }
 
-struct ComputeForces {
+/// First half of a particle's force: gravity and its parallel bonds. It
+/// leaves the partial sums in fx..tz (exact doubles), the failures and the
+/// missing partners; ContactForceSum adds the rest. The GPU may run the two
+/// halves as two kernels (fewer registers each); the sum is formed in the
+/// same order either way, so the results are the same bit for bit.
+struct BondForceSum {
   ParticleView p;
   StepParams s;
 
@@ -107,7 +112,7 @@ struct ComputeForces {
     const int64_t gi = p.gid[i];
     Vec3 f{0.0, 0.0, -s.mass * s.gravity};
     Vec3 t{0.0, 0.0, 0.0};
-    int fails = 0, missing = 0, overflow = 0;
+    int fails = 0, missing = 0;
 
     // 1. Parallel bonds, in slot order (fixed at lattice build, moves with the particle).
     for (int k = 0; k < kMaxBonds; ++k) {
@@ -142,6 +147,30 @@ struct ComputeForces {
         t += F.torque_b;
       }
     }
+
+    p.fx[i] = f.x;
+    p.fy[i] = f.y;
+    p.fz[i] = f.z;
+    p.tx[i] = t.x;
+    p.ty[i] = t.y;
+    p.tz[i] = t.z;
+    p.failures[i] = fails;
+    p.missing[i] = missing;
+  }
+};
+
+/// Second half, after BondForceSum: contacts, the pile, water and the
+/// boundary rows, added to the partial sums in fx..tz.
+struct ContactForceSum {
+  ParticleView p;
+  StepParams s;
+
+  ICEDEM_HD void operator()(int i) const {
+    const double r = s.radius;
+    const int64_t gi = p.gid[i];
+    Vec3 f{p.fx[i], p.fy[i], p.fz[i]};
+    Vec3 t{p.tx[i], p.ty[i], p.tz[i]};
+    int overflow = 0;
 
     // 2. Contacts, every touching pair (bonded or not), neighbours in gid
     // order. Shear history is looked up by the partner's gid; slots of pairs
@@ -256,10 +285,19 @@ struct ComputeForces {
     p.pile_fy[i] = pfy;
     p.pile_mz[i] = pmz;
     p.pile_touch[i] = touch;
-    p.failures[i] = fails;
     p.overflow[i] = overflow;
-    p.missing[i] = missing;
     p.contact_force[i] = fn_sum;
+  }
+};
+
+/// The whole force on one owned particle: both halves in order.
+struct ComputeForces {
+  ParticleView p;
+  StepParams s;
+
+  ICEDEM_HD void operator()(int i) const {
+    BondForceSum{p, s}(i);
+    ContactForceSum{p, s}(i);
   }
 };
 
