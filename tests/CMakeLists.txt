@@ -133,6 +133,11 @@ if(ICEDEM_CUDA)
                                       --allow-run-as-root --oversubscribe --bind-to none
                                       $<TARGET_FILE:gpu_tests>)
   set_tests_properties(gpu_tests_np2 PROPERTIES LABELS gpu PROCESSORS 2 ENVIRONMENT OMP_NUM_THREADS=1)
+  # The force body as two kernels (ICEDEM_GPU_FORCE_SPLIT): the CPU's bits too.
+  add_test(NAME gpu_tests_split COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
+  set_tests_properties(gpu_tests_split PROPERTIES LABELS gpu
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_SPLIT=1"
+                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
   # 1 rank and 2 ranks on one GPU write the same history, bit for bit.
   add_test(NAME gpu_history_ranks
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gpu/history_ranks.sh $<TARGET_FILE:icedem>
@@ -157,6 +162,9 @@ if(ICEDEM_CUDA)
                                          --allow-run-as-root --oversubscribe --bind-to none
                                          $<TARGET_FILE:gpu_tests_emulated>)
   set_tests_properties(gpu_emulated_np2 PROPERTIES LABELS mpi PROCESSORS 2 ENVIRONMENT OMP_NUM_THREADS=1)
+  add_test(NAME gpu_emulated_split COMMAND gpu_tests_emulated --gtest_filter=CpuVsGpu.*)
+  set_tests_properties(gpu_emulated_split PROPERTIES LABELS unit
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_SPLIT=1")
   # Device memory bandwidth (copy kernel): the ceiling for docs/benchmarks.md.
   add_executable(gpu_bandwidth gpu/bandwidth.cu)
   target_compile_options(gpu_bandwidth PRIVATE -Xcompiler=-Wall,-Wextra $<$<BOOL:${ICEDEM_WERROR}>:-Werror=all-warnings>)

@@ -139,6 +139,14 @@ fi
 
 fi
 
+if want tests; then
+section "gpu tests, 1 rank, the force body as two kernels (ICEDEM_GPU_FORCE_SPLIT=1)"
+ICEDEM_GPU_FORCE_SPLIT=1 limit 60 mpirun -np 1 -x ICEDEM_GPU_FORCE_SPLIT -x ICEDEM_SOURCE_DIR "$gpu_tests" --gtest_color=no --gtest_filter='CpuVsGpu.*' 2>&1 | tee "$work/tests_split.txt"
+rc=${PIPESTATUS[0]}
+note "gpu tests np1 (split force kernels): $([ "$rc" = 0 ] && echo PASS || echo "FAIL rc=$rc")"
+
+fi
+
 if want history; then
 section "1 rank vs 2 ranks on one GPU: histories (h5diff)"
 BACKEND=$backend limit 90 bash tests/gpu/history_ranks.sh icedem tests/cases/tiny.toml "$work/history_ranks" 2>&1 | tee "$work/history.txt"
