@@ -98,6 +98,16 @@ ICEDEM_HD ICEDEM_INLINE PairKinematics pairKinematics(const ParticleView& p, int
   return k;
 }
 
+ICEDEM_HD ICEDEM_INLINE void storeForceAndTorque(const ParticleView& p, int i, const Vec3& f,
+                                                 const Vec3& t) {
+  p.fx[i] = f.x;
+  p.fy[i] = f.y;
+  p.fz[i] = f.z;
+  p.tx[i] = t.x;
+  p.ty[i] = t.y;
+  p.tz[i] = t.z;
+}
+
 /// First half of a particle's force: gravity and its parallel bonds. It
 /// leaves the partial sums in fx..tz (exact doubles), the failures and the
 /// missing partners; ContactForceSum adds the rest. The GPU may run the two
@@ -148,12 +158,7 @@ struct BondForceSum {
       }
     }
 
-    p.fx[i] = f.x;
-    p.fy[i] = f.y;
-    p.fz[i] = f.z;
-    p.tx[i] = t.x;
-    p.ty[i] = t.y;
-    p.tz[i] = t.z;
+    storeForceAndTorque(p, i, f, t);
     p.failures[i] = fails;
     p.missing[i] = missing;
   }
@@ -275,12 +280,7 @@ struct ContactForceSum {
       f.z += -s.boundary_kn * (xi.z - p.z0[i]) - s.boundary_cn * vi.z;
     }
 
-    p.fx[i] = f.x;
-    p.fy[i] = f.y;
-    p.fz[i] = f.z;
-    p.tx[i] = t.x;
-    p.ty[i] = t.y;
-    p.tz[i] = t.z;
+    storeForceAndTorque(p, i, f, t);
     p.pile_fx[i] = pfx;
     p.pile_fy[i] = pfy;
     p.pile_mz[i] = pmz;
