@@ -434,6 +434,9 @@ struct ParticleSystemGPU::Device {
   /// Packs the ghost records of idx into the device buffer of `side`
   /// (queued on the stream, not synchronised).
   double* packGhostRecords(int side, const std::vector<int32_t>& idx);
+  /// Unpacks n ghost records at `in` (device memory) into the ghosts
+  /// from `first` (queued).
+  void unpackGhostRecords(int first, int n, const double* in);
 
   const int32_t* ghostIndex(const std::vector<int32_t>& idx) {
     for (GhostIndex& g : ghost_index)
@@ -713,7 +716,7 @@ void ParticleSystemGPU::computeForces(const StepParams& s, ForcePart part) {
   const int32_t* list = nullptr;  // null: every owned particle
   int n = d.v.n_owned;
   if (part != ForcePart::All) {
-    const int k = part == ForcePart::Interior ? 0 : 1;
+    const int k = forcePartIndex(part);
     n = d.part_count[k];
     if (n == 0) return;
     list = d.part_list[k].p;
@@ -728,7 +731,7 @@ std::vector<int32_t> ParticleSystemGPU::forcePartList(ForcePart part) {
   ensureDevice();
   Device& d = *m_d;
   if (part == ForcePart::All) return ParticleSystem::forcePartList(part);
-  const int k = part == ForcePart::Interior ? 0 : 1;
+  const int k = forcePartIndex(part);
   std::vector<int32_t> out(static_cast<size_t>(d.part_count[k]));
   if (!out.empty()) {
     ICEDEM_CUDA_CHECK(cudaMemcpyAsync(out.data(), d.part_list[k].p, out.size() * sizeof(int32_t),
@@ -931,6 +934,12 @@ double* ParticleSystemGPU::Device::packGhostRecords(int side, const std::vector<
   return buf;
 }
 
+void ParticleSystemGPU::Device::unpackGhostRecords(int first, int n, const double* in) {
+  if (first < v.n_owned || first + n > v.n_total)
+    throw std::logic_error("ParticleSystemGPU: ghost records outside the ghost range");
+  forEachDevice(n, UnpackGhosts{v, first, in}, stream);
+}
+
 // A rebuild's ghost records (counts new): through the side-0 buffers.
 void ParticleSystemGPU::packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out) {
   ensureDevice();
@@ -946,10 +955,7 @@ void ParticleSystemGPU::unpackGhosts(int first, const std::vector<double>& in) {
   Timed timed(d, kUnpackGhosts);
   const int n = static_cast<int>(in.size() / kGhostRecordWords);
   if (n == 0) return;
-  if (first < d.v.n_owned || first + n > d.v.n_total)
-    throw std::logic_error("ParticleSystemGPU::unpackGhosts: records outside the ghost range");
-  const double* buf = d.toDevice(in, d.ghost_pinned_in[0], d.ghost_side_in[0]);
-  forEachDevice(n, UnpackGhosts{d.v, first, buf}, d.stream);
+  d.unpackGhostRecords(first, n, d.toDevice(in, d.ghost_pinned_in[0], d.ghost_side_in[0]));
 }
 
 bool ParticleSystemGPU::deviceMemoryIsHostMemory() const {
@@ -998,16 +1004,13 @@ void ParticleSystemGPU::unpackGhostRefresh(int side, int first, int n) {
   Device& d = *m_d;
   Timed timed(d, kUnpackGhosts);
   if (n == 0) return;
-  if (first < d.v.n_owned || first + n > d.v.n_total)
-    throw std::logic_error(
-        "ParticleSystemGPU::unpackGhostRefresh: records outside the ghost range");
   side &= 1;
   const size_t words = static_cast<size_t>(n) * kGhostRecordWords;
   double* dev = d.ghost_side_in[side].reserve(words);
   if (!d.refresh_on_device)
     ICEDEM_CUDA_CHECK(cudaMemcpyAsync(dev, d.ghost_pinned_in[side].p, words * sizeof(double),
                                       cudaMemcpyHostToDevice, d.stream));
-  forEachDevice(n, UnpackGhosts{d.v, first, dev}, d.stream);
+  d.unpackGhostRecords(first, n, dev);
 }
 
 int gpuDeviceCount() {

@@ -34,6 +34,8 @@ struct PileContribution {
 /// not depend on the part it is computed in (each is computed alone, from
 /// the same inputs): All equals Interior followed by Halo, bit for bit.
 enum class ForcePart { All, Interior, Halo };
+/// Index of a part's list (Interior 0, Halo 1); not for ForcePart::All.
+inline int forcePartIndex(ForcePart part) { return part == ForcePart::Interior ? 0 : 1; }
 
 class ParticleSystem {
  public:

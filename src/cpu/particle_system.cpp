@@ -25,7 +25,7 @@ void ParticleSystem::computeForces(const StepParams& s, ForcePart part) {
     forEachHost(v.n_owned, ComputeForces{v, s});
     return;
   }
-  const std::vector<int32_t>& list = m_part_list[part == ForcePart::Interior ? 0 : 1];
+  const std::vector<int32_t>& list = m_part_list[forcePartIndex(part)];
   forEachHost(static_cast<int>(list.size()),
               OverList<ComputeForces>{list.data(), ComputeForces{v, s}});
 }
@@ -36,7 +36,7 @@ std::vector<int32_t> ParticleSystem::forcePartList(ForcePart part) {
     for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int32_t>(i);
     return all;
   }
-  return m_part_list[part == ForcePart::Interior ? 0 : 1];
+  return m_part_list[forcePartIndex(part)];
 }
 
 void ParticleSystem::kick(const StepParams& s) {

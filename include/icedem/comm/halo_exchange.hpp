@@ -30,7 +30,6 @@ class HaloExchange {
              double* from_left, int n_from_left, double* from_right, int n_from_right);
   /// Waits for the exchange started last; nothing to do when none is in flight.
   void finish();
-  bool inFlight() const { return m_in_flight; }
 
  private:
   struct Requests;
