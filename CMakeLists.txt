@@ -28,10 +28,10 @@ endif()
 find_package(toml11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP COMPONENTS CXX)
-# Eigen3 and METIS are found and reported; the slab decomposition needs
-# neither yet (METIS is for an unstructured decomposition, Eigen for dense
-# small systems): they are optional until code uses them.
-find_package(Eigen3 3.3 NO_MODULE)
+# Eigen3: the small dense eigenproblems of the damped stability bound
+# (src/damped_stability.cpp). METIS is found and reported; the slab
+# decomposition does not need it (it is for an unstructured decomposition).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_path(METIS_INCLUDE_DIR metis.h)
 find_library(METIS_LIBRARY metis)
 message(STATUS "icedem: Eigen3 ${Eigen3_FOUND}, METIS ${METIS_LIBRARY}, parallel HDF5 ${HDF5_VERSION}, MPI ${MPI_CXX_VERSION}")
@@ -74,6 +74,7 @@ add_library(icedem_core STATIC ${ICEDEM_SOURCES})
 target_include_directories(icedem_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_include_directories(icedem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(icedem_core PUBLIC MPI::MPI_CXX ${HDF5_C_LIBRARIES} toml11::toml11)
+target_link_libraries(icedem_core PRIVATE Eigen3::Eigen)
 target_compile_options(icedem_core PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS})
 target_compile_definitions(icedem_core PUBLIC ICEDEM_VERSION="${PROJECT_VERSION}")
 if(OpenMP_CXX_FOUND)

@@ -19,6 +19,7 @@
 #include "cuda_check.cuh"
 #include "for_each.cuh"
 #include "gpu_backend.hpp"
+#include "icedem/kernels/integrate.hpp"
 #include "icedem/kernels/neighbors.hpp"
 #include "icedem/kernels/pack.hpp"
 #include "particle_system_gpu.hpp"
@@ -193,9 +194,11 @@ struct GatherKeptBody {
   }
 };
 
-/// The step's four integer counts in one pass: per particle they are almost
+/// The step's integer counts in one pass: per particle they are almost
 /// always zero, so the atomics are rare; integer sums are exact in any
-/// order. (Four CUB sums cost four launches and ~50 us a step on Bohai.)
+/// order. (One CUB sum per count costs a launch each and ~50 us a step on
+/// Bohai.) The failures arrive packed by cause (tallyFailure).
+constexpr int kStepCounts = 6;
 struct StepCountsBody {
   const int32_t* failures;
   const int32_t* overflow;
@@ -203,8 +206,10 @@ struct StepCountsBody {
   const int32_t* touch;
   unsigned long long* out;
   __device__ void operator()(int i) const {
-    const int32_t v[4] = {failures[i], overflow[i], missing[i], touch[i]};
-    for (int k = 0; k < 4; ++k)
+    const int32_t f = failures[i];
+    const int32_t v[kStepCounts] = {tallyTotal(f), overflow[i],   missing[i],
+                                    touch[i],      tallyShear(f), tallyInstant(f)};
+    for (int k = 0; k < kStepCounts; ++k)
       if (v[k] != 0) atomicAdd(out + k, static_cast<unsigned long long>(v[k]));
   }
 };
@@ -764,6 +769,24 @@ double ParticleSystemGPU::maxDisplacementSq() {
   return d.h_reduce.p[0];
 }
 
+double ParticleSystemGPU::maxSpeedSq() {
+  ensureDevice();
+  Device& d = *m_d;
+  Timed timed(d, kDisplacement);
+  const int n = d.v.n_owned;
+  if (n == 0) return 0.0;
+  double* out = d.scratch.reserve(static_cast<size_t>(n));
+  // Not a physics launch (no FMA variant needed): the guard's maximum only.
+  forEachDevice(n, SpeedSq{d.v, out}, d.stream);
+  d.cub([&](void* t, size_t& b) {
+    return cub::DeviceReduce::Max(t, b, out, d.reduce_out.p, n, d.stream);
+  });
+  ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.h_reduce.p, d.reduce_out.p, sizeof(double),
+                                    cudaMemcpyDeviceToHost, d.stream));
+  d.sync();
+  return d.h_reduce.p[0];
+}
+
 StepCounts ParticleSystemGPU::counts() {
   ensureDevice();
   Device& d = *m_d;
@@ -776,16 +799,18 @@ StepCounts ParticleSystemGPU::counts() {
   }
   // Counts are non-negative: unsigned 64-bit atomics on the int64 sums.
   unsigned long long* out = reinterpret_cast<unsigned long long*>(d.sums.p);
-  ICEDEM_CUDA_CHECK(cudaMemsetAsync(out, 0, 4 * sizeof(int64_t), d.stream));
+  ICEDEM_CUDA_CHECK(cudaMemsetAsync(out, 0, kStepCounts * sizeof(int64_t), d.stream));
   forEachDevice(n, StepCountsBody{d.v.failures, d.v.overflow, d.v.missing, d.v.pile_touch, out},
                 d.stream);
-  ICEDEM_CUDA_CHECK(
-      cudaMemcpyAsync(d.h_sums.p, d.sums.p, 4 * sizeof(int64_t), cudaMemcpyDeviceToHost, d.stream));
+  ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.h_sums.p, d.sums.p, kStepCounts * sizeof(int64_t),
+                                    cudaMemcpyDeviceToHost, d.stream));
   d.sync();
   c.failures = d.h_sums.p[0];
   c.overflow = d.h_sums.p[1];
   c.missing = d.h_sums.p[2];
   c.touching = d.h_sums.p[3];
+  c.failures_shear = d.h_sums.p[4];
+  c.failures_instant = d.h_sums.p[5];
   d.last_touching = c.touching;
   return c;
 }

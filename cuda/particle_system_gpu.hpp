@@ -51,6 +51,7 @@ class ParticleSystemGPU : public ParticleSystem {
   std::vector<int32_t> forcePartList(ForcePart part) override;
   void kick(const StepParams& s) override;
   double maxDisplacementSq() override;
+  double maxSpeedSq() override;
   StepCounts counts() override;
   std::vector<PileContribution> pileContributions() override;
   int64_t buildNeighbors(const NeighborBuild& nb) override;

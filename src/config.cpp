@@ -86,7 +86,8 @@ const KeyDesc kKeys[] = {
    "nu of sea ice, used by the time step (eq. 4)", "not in the paper: physics.md 2",
    ICEDEM_FIELD(ice.poisson_ratio)},
   {"ice", "restitution", Kind::Real, Rule::Unit01, "a restitution coefficient", "",
-   "restitution e of element-element impacts, gives the damping ratio (eq. 7)",
+   "restitution e that a normal impact of two elements measures (compression-only contact); "
+   "gives the contact's damping ratio zeta_n",
    "not in the paper: physics.md 3", ICEDEM_FIELD(ice.restitution)},
   {"ice", "friction", Kind::Real, Rule::NonNeg, "a friction coefficient", "",
    "Coulomb friction mu between elements (eq. 8)", "not in the paper: physics.md 3",
@@ -103,6 +104,10 @@ const KeyDesc kKeys[] = {
   {"ice", "boundary_rows", Kind::Int, Rule::AtLeast1, "a number of rows", "",
    "rows of boundary elements on the x-, y+ and y- sides", "not in the paper: physics.md 7",
    ICEDEM_FIELD(ice.boundary_rows)},
+  {"ice", "layers", Kind::Int, Rule::NonNeg, "a number of layers", "",
+   "HCP layers of the sheet; 0: the count whose lattice thickness layers D sqrt(2/3) is nearest "
+   "H (icedem info reports the thickness the sheet has)",
+   "physics.md 1", ICEDEM_FIELD(ice.layers)},
   {"ice", "compressive_strength", Kind::Real, Rule::Positive, "a strength", "Pa",
    "uniaxial compressive strength, reported for comparison with ISO 19906 (not used by the laws)",
    "Bohai JZ9-3, paper Table 1", ICEDEM_FIELD(ice.compressive_strength)},
@@ -133,6 +138,14 @@ const KeyDesc kKeys[] = {
   {"bond", "bk_exponent", Kind::Real, Rule::Positive, "an exponent", "",
    "Benzeggagh-Kenane exponent eta of the mixed-mode energy (eq. 18)", "paper eq. 18",
    ICEDEM_FIELD(bond.bk_exponent)},
+  {"bond", "damping_ratio", Kind::Real, Rule::NonNeg, "a damping ratio", "",
+   "bond dashpots as a fraction of the pair's critical damping 2 sqrt(m_ij Kn) (shear: times "
+   "ice.shear_damping_ratio); independent of the contact restitution",
+   "not in the paper: small material damping, physics.md 4", ICEDEM_FIELD(bond.damping_ratio)},
+  {"bond", "min_softening_ratio", Kind::Real, Rule::Positive, "a ratio", "",
+   "hybrid: floor on delta_f / delta_0 at damage initiation (> 1), so every bond softens "
+   "before it fails; the energy Gc applies wherever it gives more",
+   "numerical safeguard: physics.md 5.2", ICEDEM_FIELD(bond.min_softening_ratio)},
   // [water]
   {"water", "density", Kind::Real, Rule::Positive, "a density", "kg/m^3",
    "sea water density", "paper, physics.md 6", ICEDEM_FIELD(water.density)},
@@ -191,10 +204,17 @@ const KeyDesc kKeys[] = {
   {"time", "end_time", Kind::Real, Rule::Positive, "a duration", "s",
    "simulated time", "a short run; cases set their own", ICEDEM_FIELD(time.end_time)},
   {"time", "dt", Kind::Real, Rule::NonNeg, "a time step", "s",
-   "time step; 0: eq. 4 with gamma. Must not exceed the stability bound", "paper eq. 4",
+   "time step; 0: time.stability_safety x the damped critical step (icedem info). Must not "
+   "exceed that", "physics.md 2",
    ICEDEM_FIELD(time.dt)},
   {"time", "gamma", Kind::Real, Rule::Positive, "a safety factor", "",
-   "gamma of the Rayleigh time step (eq. 4)", "physics.md 2", ICEDEM_FIELD(time.gamma)},
+   "gamma of the Rayleigh time step (eq. 4), reported for reference only", "physics.md 2",
+   ICEDEM_FIELD(time.gamma)},
+  {"time", "stability_safety", Kind::Real, Rule::Unit01, "a safety factor", "",
+   "the step is this fraction of the damped critical step of the bonded lattice (and time.dt "
+   "may not exceed it)",
+   "covers pile contacts and crowded debris beyond the lattice's 12 pairs: physics.md 2",
+   ICEDEM_FIELD(time.stability_safety)},
   // [neighbor]
   {"neighbor", "skin", Kind::Real, Rule::Positive, "a fraction of D", "",
    "neighbour-list skin as a fraction of D (cutoff 2r + skin D)", "numerical choice",
@@ -233,6 +253,11 @@ const KeyDesc kKeys[] = {
    "cuda backend: hand device buffers to MPI for the per-step ghost refresh (needs a "
    "CUDA-aware MPI); false: stage them through pinned host memory",
    "staging works with any MPI", ICEDEM_FIELD(run.cuda_aware_mpi)},
+  {"run", "max_speed_factor", Kind::Real, Rule::Positive, "a ratio", "",
+   "guard: the run stops (exit 1) when an element moves faster than this times ice.speed, or "
+   "any state is not finite (a numerical instability)",
+   "an instability grows without bound; debris is far slower: physics.md 2",
+   ICEDEM_FIELD(run.max_speed_factor)},
 };
 // clang-format on
 #undef ICEDEM_FIELD

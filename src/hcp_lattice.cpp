@@ -21,8 +21,9 @@ HcpLattice::HcpLattice(const Config& c, const ModelParameters& m) {
   m_ny_interior = static_cast<int>(std::floor(c.ice.width / m_dy + 1e-9)) + 1;
   m_nx = nx_interior + m_nb;
   m_ny = m_ny_interior + 2 * m_nb;
-  // Layers: the count whose stack height is nearest H (5 for Bohai).
-  m_nz = std::max(1, static_cast<int>(std::lround(c.ice.thickness / m_dz)));
+  // Layers: ModelParameters::layers (ice.layers, or the count whose lattice
+  // thickness is nearest H: 5 for Bohai).
+  m_nz = m.layers;
 
   // Hydrostatic equilibrium of a column: sum of submerged volumes equals the
   // column's weight over rho_w g (bisection on the bottom-layer height).

@@ -17,6 +17,7 @@
 #include "icedem/comm/communicator.hpp"
 #include "icedem/config.hpp"
 #include "icedem/io/checkpoint.hpp"
+#include "icedem/simulation.hpp"
 
 int main(int argc, char** argv) {
   icedem::MpiSession mpi(&argc, &argv);
@@ -104,6 +105,11 @@ int main(int argc, char** argv) {
     // Likewise: rank 0 checked the checkpoint and told every rank.
     if (comm.isRoot()) std::fprintf(stderr, "icedem: error: %s\n", e.what());
     return 2;
+  } catch (const icedem::CollectiveError& e) {
+    // Every rank found it at the same step: one line, a clean exit, and the
+    // history's destructor writes the rows it buffered.
+    if (comm.isRoot()) std::fprintf(stderr, "icedem: error: %s\n", e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "icedem: error on rank %d: %s\n", comm.rank(), e.what());
     std::fflush(stderr);

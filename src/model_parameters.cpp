@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "icedem/damped_stability.hpp"
 #include "icedem/number_text.hpp"
 #include "icedem/physics/timestep.hpp"
 
@@ -113,6 +114,8 @@ ModelParameters deriveModel(const Config& c) {
   // Ice-ice contact (physics.md 3).
   const double kn = normalStiffness(e_mod, r, r);
   const double ks = ice.shear_stiffness_ratio * kn;
+  // ice.restitution is the restitution a two-element impact measures, with
+  // the compression-only clamp (physics.md §3): zeta from its inverse.
   p.damping_ratio = dampingRatioFromRestitution(ice.restitution);
   const double cn = normalDamping(p.damping_ratio, kn, p.mass, p.mass);
   const double cs = ice.shear_damping_ratio * cn;
@@ -125,11 +128,21 @@ ModelParameters deriveModel(const Config& c) {
   p.pile_contact = ContactLaw{kn_p, cn_p, ice.shear_stiffness_ratio * kn_p,
                               ice.shear_damping_ratio * cn_p, c.pile.friction};
 
-  // Parallel bond (physics.md 4): Rb = lambda min(ri, rj), length D.
-  p.bond = makeBondLaw(c.bond.radius_multiplier * r, kn, ks, cn, cs, ice.diameter);
+  // Parallel bond (physics.md 4): Rb = lambda min(ri, rj), length D. Its
+  // dashpots are its own (bond.damping_ratio of the pair's critical
+  // damping), not the contact's: the contact's restitution describes
+  // impacts, not the ice's material damping.
+  p.bond_damping_ratio = c.bond.damping_ratio;
+  const double cn_b = normalDamping(c.bond.damping_ratio, kn, p.mass, p.mass);
+  p.bond = makeBondLaw(c.bond.radius_multiplier * r, kn, ks, cn_b, ice.shear_damping_ratio * cn_b,
+                       ice.diameter);
 
   // Failure laws (physics.md 5).
   const BondConfig& b = c.bond;
+  if (!(b.min_softening_ratio > 1.0))
+    throw ConfigError("bond.min_softening_ratio", asWritten(b.min_softening_ratio),
+                      "expected a ratio > 1 (delta_f > delta_0: a bond must soften before it "
+                      "fails, physics.md 5.2); the default is 1.5");
   p.mohr_coulomb = MohrCoulombFailure{b.tensile_strength, b.cohesion, b.friction};
   p.snapback_gic = b.tensile_strength * b.tensile_strength / (2.0 * p.bond.knb);
   p.snapback_giic = b.cohesion * b.cohesion / (2.0 * p.bond.ksb);
@@ -149,35 +162,52 @@ ModelParameters deriveModel(const Config& c) {
               " J/m^2 (delta_f > delta_0, physics.md 5.2); 0 gives 3x the bound (" +
               num(3.0 * p.snapback_giic) + " J/m^2)");
   }
-  p.hybrid =
-      HybridFractureFailure{b.tensile_strength, b.cohesion, b.friction, gic, giic, b.bk_exponent};
+  p.hybrid = HybridFractureFailure{
+      b.tensile_strength, b.cohesion, b.friction,           gic, giic, b.bk_exponent,
+      p.bond.knb,         p.bond.ksb, b.min_softening_ratio};
 
   // Water (physics.md 6).
   p.water =
       WaterLaw{c.water.density, c.water.gravity, c.water.drag, c.water.drag_moment, c.water.level};
 
-  // Far-field boundary springs (physics.md 7): the bonds' Kn, Cn.
+  // Far-field boundary springs (physics.md 7): the contact's Kn, Cn.
   p.boundary_kn = kn;
   p.boundary_cn = cn;
 
-  // Time step (eq. 4) and its stability bound.
+  // Time step (physics.md 2). Eq. 4 and the undamped Gershgorin bound are
+  // reported; the step comes from the damped bound of the lattice at its
+  // stiffest state (damped_stability.hpp) times time.stability_safety.
   p.dt_eq4 = rayleighTimeStep(c.time.gamma, r, ice.poisson_ratio, ice.density, e_mod);
-  p.dt_stable = stableTimeStep(p.mass, kn, ks, c.bond.radius_multiplier);
+  p.dt_gershgorin = stableTimeStep(p.mass, kn, ks, c.bond.radius_multiplier);
+  p.stability =
+      dampedStabilityBound(LatticeLaws{p.mass, p.inertia, r, p.ice_contact, p.bond, true});
+  p.dt_stable = c.time.stability_safety * p.stability.dt_critical;
   if (c.time.dt > 0.0) {
     p.dt = c.time.dt;
     if (p.dt > p.dt_stable)
-      throw ConfigError("time.dt", asWritten(p.dt),
-                        "above the stability bound dt_stable = " + num(p.dt_stable) +
-                            " s (eq. 4 gives " + num(p.dt_eq4) +
-                            " s): choose time.dt <= dt_stable, or 0 for the default");
+      throw ConfigError(
+          "time.dt", asWritten(p.dt),
+          "above the damped stability bound dt_max = " + num(p.dt_stable) +
+              " s (time.stability_safety " + asWritten(c.time.stability_safety) +
+              " x the critical " + num(p.stability.dt_critical) +
+              " s of the bonded lattice with its dashpots; `icedem info` shows its parts): choose "
+              "time.dt <= " +
+              num(p.dt_stable, 3) + ", or 0 for the default");
   } else {
-    // Deviation from physics.md §2 (docs/validation.md): eq. 4 with the
-    // paper's gamma = 0.1 is above the stability bound of this model (bond
-    // and contact in parallel, rotation coupled through the shear springs),
-    // so the default is the smaller of the two.
-    p.dt = p.dt_eq4 < p.dt_stable ? p.dt_eq4 : p.dt_stable;
+    p.dt = p.dt_stable;
   }
   p.steps = static_cast<int64_t>(std::ceil(c.time.end_time / p.dt - 1e-9));
+
+  // Layers and the thickness the sheet has (physics.md 1): the lattice
+  // thickness layers x D sqrt(2/3) is the continuum the HCP stack stands for
+  // (one layer spacing of material per layer); the mass-equivalent solid
+  // thickness and the stack height are reported beside it.
+  const double dz = ice.diameter * std::sqrt(2.0 / 3.0);
+  p.layers =
+      ice.layers > 0 ? ice.layers : std::max(1, static_cast<int>(std::lround(ice.thickness / dz)));
+  p.lattice_thickness = p.layers * dz;
+  p.stack_thickness = (p.layers - 1) * dz + ice.diameter;
+  p.mass_thickness = p.layers * M_PI * ice.diameter / (3.0 * std::sqrt(3.0));
 
   // Neighbour search.
   p.skin = c.neighbor.skin * ice.diameter;

@@ -150,6 +150,8 @@ void Simulation::setup() {
     a.sample_interval = static_cast<double>(m_sample_every) * m_model.dt;
     a.ice_speed = m_config.ice.speed;
     a.ice_thickness = m_config.ice.thickness;
+    a.ice_lattice_thickness = m_model.lattice_thickness;
+    a.ice_mass_thickness = m_model.mass_thickness;
     a.ice_compressive_strength = m_config.ice.compressive_strength;
     a.pile_diameter = m_config.pile.diameter;
     a.pile_mass = m_model.pile_fixed ? 0.0 : m_config.pile.mass;
@@ -167,6 +169,9 @@ void Simulation::rebuild(bool rebalance) {
   // GPU rank moves only migrants and ghost records across PCIe, never its
   // whole state.
   const double t0 = Communicator::wtime();
+  // Positions decide slabs, ghosts and cells: a runaway or non-finite one
+  // must stop the run here, not index memory.
+  checkGuard();
   if (rebalance && m_comm.size() > 1) {
     // Cost of a particle: a constant for its own work plus one per neighbour
     // (pairs dominate the step).
@@ -297,11 +302,16 @@ StepCounts Simulation::reducePileLoad(const StepCounts& local) {
   flat.insert(flat.end(),
               {wordFromInt(-1), static_cast<double>(local.failures),
                static_cast<double>(local.overflow), static_cast<double>(local.missing)});
-  flat.insert(flat.end(), {wordFromInt(-2), static_cast<double>(local.touching), 0.0, 0.0});
+  flat.insert(flat.end(), {wordFromInt(-2), static_cast<double>(local.touching),
+                           static_cast<double>(local.failures_shear),
+                           static_cast<double>(local.failures_instant)});
   for (const PileContribution& p : mine)
     flat.insert(flat.end(), {wordFromInt(p.gid), p.fx, p.fy, p.mz});
   const std::vector<double> all = m_comm.gatherv(flat, owner);
-  std::vector<double> state(19, 0.0);
+  // The broadcast: the pile state, then the step's summed counts.
+  constexpr size_t kPileWords = 15;
+  enum : size_t { kFail = kPileWords, kOver, kMiss, kTouch, kShear, kInstant, kWords };
+  std::vector<double> state(kWords, 0.0);
   if (m_comm.rank() == owner) {
     StepCounts sum;
     std::vector<PileContribution> c;
@@ -314,6 +324,8 @@ StepCounts Simulation::reducePileLoad(const StepCounts& local) {
         sum.missing += static_cast<int64_t>(all[k + 3]);
       } else if (g == -2) {
         sum.touching += static_cast<int64_t>(all[k + 1]);
+        sum.failures_shear += static_cast<int64_t>(all[k + 2]);
+        sum.failures_instant += static_cast<int64_t>(all[k + 3]);
       } else {
         c.push_back({g, all[k + 1], all[k + 2], all[k + 3]});
       }
@@ -332,18 +344,23 @@ StepCounts Simulation::reducePileLoad(const StepCounts& local) {
     m_pile.beginStep(m_model.dt);
     const std::vector<double> pile = m_pile.pack();
     std::copy(pile.begin(), pile.end(), state.begin());
-    state[15] = static_cast<double>(sum.failures);
-    state[16] = static_cast<double>(sum.overflow);
-    state[17] = static_cast<double>(sum.missing);
-    state[18] = static_cast<double>(sum.touching);
+    state[kFail] = static_cast<double>(sum.failures);
+    state[kOver] = static_cast<double>(sum.overflow);
+    state[kMiss] = static_cast<double>(sum.missing);
+    state[kTouch] = static_cast<double>(sum.touching);
+    state[kShear] = static_cast<double>(sum.failures_shear);
+    state[kInstant] = static_cast<double>(sum.failures_instant);
   }
   m_comm.broadcastSized(state, owner);
   StepCounts total;
-  total.failures = static_cast<int64_t>(state[15]);
-  total.overflow = static_cast<int64_t>(state[16]);
-  total.missing = static_cast<int64_t>(state[17]);
-  total.touching = static_cast<int64_t>(state[18]);
-  if (m_comm.rank() != owner) m_pile.unpack(std::vector<double>(state.begin(), state.begin() + 15));
+  total.failures = static_cast<int64_t>(state[kFail]);
+  total.overflow = static_cast<int64_t>(state[kOver]);
+  total.missing = static_cast<int64_t>(state[kMiss]);
+  total.touching = static_cast<int64_t>(state[kTouch]);
+  total.failures_shear = static_cast<int64_t>(state[kShear]);
+  total.failures_instant = static_cast<int64_t>(state[kInstant]);
+  if (m_comm.rank() != owner)
+    m_pile.unpack(std::vector<double>(state.begin(), state.begin() + kPileWords));
   return total;
 }
 
@@ -357,7 +374,8 @@ void Simulation::step() {
   const double max_d2 = m_comm.maxAll(m_system->maxDisplacementSq());
   const double half_skin = 0.5 * m_model.skin;
   const double t2 = Communicator::wtime();
-  const bool rebuilding = max_d2 > half_skin * half_skin || m_force_rebuild;
+  // Written so that a NaN displacement rebuilds too, where the guard stops it.
+  const bool rebuilding = !(max_d2 <= half_skin * half_skin) || m_force_rebuild;
   // Between rebuilds the ghosts are refreshed; with several ranks the
   // Interior forces (particles that read no ghost) are computed while the
   // records travel, the Halo forces once they are in.
@@ -391,10 +409,12 @@ void Simulation::step() {
     os << "step " << m_step << ": " << sums.missing
        << " intact bonds have no partner on their rank (a particle moved further than the ghost "
           "width between rebuilds); increase neighbor.skin";
-    throw std::runtime_error(os.str());
+    throw CollectiveError(os.str());
   }
   m_failures_total += sums.failures;
   m_failures_since_sample += sums.failures;
+  m_failures_shear_total += sums.failures_shear;
+  m_failures_instant_total += sums.failures_instant;
   m_overflow_total += sums.overflow;
   m_touching = sums.touching;
   const double t5 = Communicator::wtime();
@@ -402,6 +422,7 @@ void Simulation::step() {
   const double t6 = Communicator::wtime();
   m_timers.compute += (t1 - t0) + (t4 - t3 - t_wait) + (t6 - t5);
   m_timers.comm += (t2 - t1) + (t5 - t4) + t_wait + (rebuilding ? 0.0 : t3 - t2);
+  if (m_step % m_sample_every == 0) checkGuard();
   if (m_history && m_step % m_sample_every == 0) {
     const double ti = Communicator::wtime();
     recordSample();
@@ -409,6 +430,36 @@ void Simulation::step() {
   } else if (m_step % m_sample_every == 0) {
     m_failures_since_sample = 0;
   }
+}
+
+void Simulation::checkGuard() {
+  const double limit = m_config.run.max_speed_factor * m_config.ice.speed;
+  const double worst2 = m_comm.maxAll(m_system->maxSpeedSq());
+  if (worst2 <= limit * limit) return;
+  // Rare: find the element on the rank that holds it, for the message.
+  m_system->syncToHost();
+  const ParticleStore& h = m_system->host();
+  int64_t gid = -1;
+  for (int i = 0; i < h.nOwned(); ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const double v2 = h.vx[k] * h.vx[k] + h.vy[k] * h.vy[k] + h.vz[k] * h.vz[k];
+    if (!(v2 < worst2)) {  // the maximum, or a NaN
+      gid = h.gid[k];
+      break;
+    }
+  }
+  gid = m_comm.maxAll(gid);
+  std::ostringstream os;
+  os << "step " << m_step << " (t = " << time() << " s): element " << gid;
+  if (std::isfinite(worst2))
+    os << " moves at " << std::sqrt(worst2)
+       << " m/s, above run.max_speed_factor x ice.speed = " << limit << " m/s";
+  else
+    os << " has a non-finite velocity";
+  os << ": the integration is unstable. Reduce time.dt or time.stability_safety (icedem info "
+        "prints the bound), or check the stiffness and damping inputs; the history holds every "
+        "sample up to here";
+  throw CollectiveError(os.str());
 }
 
 HistorySample Simulation::sample() const {
@@ -428,6 +479,8 @@ HistorySample Simulation::sample() const {
   s.relative_velocity = s.ice_speed - s.pile_vx;
   s.bond_failures = m_failures_since_sample;
   s.bond_failures_total = m_failures_total;
+  s.bond_failures_shear_total = m_failures_shear_total;
+  s.bond_failures_instant_total = m_failures_instant_total;
   s.pile_contacts = m_touching;
   return s;
 }

@@ -45,12 +45,13 @@ struct IceConfig {
   double shear_stiffness_ratio = 0.1;   ///< ice.shear_stiffness_ratio alpha = Ks/Kn
   double shear_damping_ratio = 0.1;     ///< ice.shear_damping_ratio beta = Cs/Cn
   double poisson_ratio = 0.33;          ///< ice.poisson_ratio nu (eq. 4)
-  double restitution = 0.3;             ///< ice.restitution e (eq. 7)
+  double restitution = 0.3;             ///< ice.restitution e, measured (physics.md §3)
   double friction = 0.2;                ///< ice.friction mu between elements
   double speed = 0.2;                   ///< ice.speed V [m/s], far-field drift along +x
   double ramp_time = 1.0;               ///< ice.ramp_time [s], linear ramp of V from rest
   double current_speed = -1.0;          ///< ice.current_speed uw [m/s]; < 0: follows V(t)
   int boundary_rows = 3;                ///< ice.boundary_rows on x-, y+, y-
+  int layers = 0;                       ///< ice.layers; 0: the count nearest H / (D sqrt(2/3))
   double compressive_strength = 2.3e6;  ///< ice.compressive_strength [Pa] (reported, ISO 19906)
 };
 
@@ -60,9 +61,11 @@ struct BondConfig {
   double tensile_strength = 0.5e6;            ///< bond.tensile_strength sigma_t [Pa]
   double cohesion = 0.5e6;                    ///< bond.cohesion c [Pa]
   double friction = 0.2;                      ///< bond.friction mu_b = tan(phi)
-  double gic = 0.0;           ///< bond.gic GIc [J/m^2] (hybrid); 0: 3x the snap-back bound
-  double giic = 0.0;          ///< bond.giic GIIc [J/m^2] (hybrid); 0: 3x the snap-back bound
-  double bk_exponent = 1.75;  ///< bond.bk_exponent eta (eq. 18)
+  double gic = 0.0;                  ///< bond.gic GIc [J/m^2] (hybrid); 0: 3x the snap-back bound
+  double giic = 0.0;                 ///< bond.giic GIIc [J/m^2] (hybrid); 0: 3x the snap-back bound
+  double bk_exponent = 1.75;         ///< bond.bk_exponent eta (eq. 18)
+  double damping_ratio = 0.05;       ///< bond.damping_ratio of the bond dashpots (physics.md §4)
+  double min_softening_ratio = 1.5;  ///< bond.min_softening_ratio, floor on delta_f / delta_0
 };
 
 struct WaterConfig {
@@ -91,9 +94,10 @@ struct PileConfig {
 };
 
 struct TimeConfig {
-  double end_time = 1.0;  ///< time.end_time [s]
-  double dt = 0.0;        ///< time.dt [s]; 0: eq. 4 with gamma
-  double gamma = 0.1;     ///< time.gamma (eq. 4)
+  double end_time = 1.0;          ///< time.end_time [s]
+  double dt = 0.0;                ///< time.dt [s]; 0: the damped stability bound x safety
+  double gamma = 0.1;             ///< time.gamma (eq. 4), reported only
+  double stability_safety = 0.8;  ///< time.stability_safety x the damped critical step
 };
 
 struct NeighborConfig {
@@ -113,7 +117,8 @@ struct OutputConfig {
 
 struct RunConfig {
   BackendKind backend = BackendKind::Cpu;  ///< run.backend "cpu" | "cuda"
-  bool cuda_aware_mpi = false;  ///< run.cuda_aware_mpi: ghost refresh from device buffers
+  bool cuda_aware_mpi = false;       ///< run.cuda_aware_mpi: ghost refresh from device buffers
+  double max_speed_factor = 1000.0;  ///< run.max_speed_factor: guard, x ice.speed
 };
 
 struct Config {

@@ -16,10 +16,12 @@ namespace icedem {
 
 /// Per-step sums a rank reports (integers are exact in any order).
 struct StepCounts {
-  int64_t failures = 0;  ///< bonds failed this step
-  int64_t overflow = 0;  ///< contacts or neighbours beyond the slots
-  int64_t missing = 0;   ///< intact bonds whose partner is absent (must be 0)
-  int64_t touching = 0;  ///< particles touching the pile
+  int64_t failures = 0;          ///< bonds failed this step
+  int64_t failures_shear = 0;    ///< of which shear-dominated (BondFailure)
+  int64_t failures_instant = 0;  ///< of which failed with no softening step
+  int64_t overflow = 0;          ///< contacts or neighbours beyond the slots
+  int64_t missing = 0;           ///< intact bonds whose partner is absent (must be 0)
+  int64_t touching = 0;          ///< particles touching the pile
 };
 
 /// One particle's load on the pile, keyed by gid for an order-free sum.
@@ -66,6 +68,9 @@ class ParticleSystem {
   virtual void kick(const StepParams& s);
   /// Largest squared displacement of an owned particle since the last build.
   virtual double maxDisplacementSq();
+  /// Largest squared speed of an owned particle; +infinity where a velocity
+  /// is not finite (the run-time guard, physics.md §2).
+  virtual double maxSpeedSq();
   virtual StepCounts counts();
   /// Loads on the pile of the touching particles, sorted by gid.
   virtual std::vector<PileContribution> pileContributions();

@@ -43,7 +43,8 @@ struct ParticleView {
   double* pile_fy = nullptr;
   double* pile_mz = nullptr;      ///< moment on the pile about its axis [N m]
   int32_t* pile_touch = nullptr;  ///< 1 when touching the pile
-  int32_t* failures = nullptr;    ///< bonds failed this step, counted once (lower gid)
+  int32_t* failures = nullptr;    ///< bonds failed this step, counted once (lower gid), packed by
+                                  ///< cause (tallyFailure)
   int32_t* overflow = nullptr;    ///< contacts without a free history slot this step
   int32_t* missing = nullptr;     ///< intact bonds whose partner is not on this rank (must stay 0)
   double* contact_force = nullptr;  ///< sum of contact normal force magnitudes [N] (snapshots)

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,15 @@ struct RunOptions {
   std::string out_dir = "out";
   bool write_history = true;
   bool progress = true;
+};
+
+/// An error every rank detected the same way at the same step (the run-time
+/// guard, a lost bond partner): each rank throws it, so `main` prints one
+/// line on rank 0 and returns exit code 1 without aborting MPI, and the
+/// history keeps every row written up to it.
+class CollectiveError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// Wall-clock split of the step loop [s], for benchmarks.
@@ -71,6 +81,15 @@ class Simulation {
   void restoreState(int64_t step, int64_t failures_total, int64_t failures_since_sample,
                     const std::vector<double>& pile_state, const std::vector<double>& cuts);
   int64_t failuresSinceSample() const { return m_failures_since_sample; }
+  /// Failures by cause since the start (physics.md §5): shear-dominated and
+  /// instant (no softening step); tension-dominated = total - shear.
+  int64_t failuresShearTotal() const { return m_failures_shear_total; }
+  int64_t failuresInstantTotal() const { return m_failures_instant_total; }
+  /// For restart, after restoreState: the failure totals by cause.
+  void restoreFailureCauses(int64_t shear_total, int64_t instant_total) {
+    m_failures_shear_total = shear_total;
+    m_failures_instant_total = instant_total;
+  }
 
   /// Called after every step (checkpoints, snapshots, signals); return false to stop.
   using StepHook = std::function<bool(Simulation&)>;
@@ -103,6 +122,10 @@ class Simulation {
   /// Gathers the pile load and this step's counts to the pile's owner, which
   /// advances the pile and broadcasts its state with the summed counts.
   StepCounts reducePileLoad(const StepCounts& local);
+  /// The run-time guard (physics.md §2): throws CollectiveError on every
+  /// rank when an owned element is faster than run.max_speed_factor x
+  /// ice.speed or its velocity is not finite.
+  void checkGuard();
   void recordSample();
   void progressLine(double wall_start, int64_t step_start);
 
@@ -120,6 +143,8 @@ class Simulation {
   int64_t m_step = 0;
   int64_t m_failures_total = 0;
   int64_t m_failures_since_sample = 0;
+  int64_t m_failures_shear_total = 0;
+  int64_t m_failures_instant_total = 0;
   int64_t m_touching = 0;
   int64_t m_overflow_total = 0;
   int64_t m_bonds_initial = 0;

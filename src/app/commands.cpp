@@ -338,12 +338,19 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
         "%lld,\n  \"lattice\": [%d, %d, %d],\n  \"layers\": %d,\n  \"dt\": %.10g,\n  \"dt_eq4\": "
         "%.10g,\n  \"dt_stable\": %.10g,\n  \"steps\": %lld,\n  \"end_time\": %.10g,\n  "
         "\"natural_frequency_hz\": %.10g,\n  \"pile_fixed\": %s,\n  \"memory_bytes\": %.0f,\n  "
-        "\"failure_model\": \"%s\",\n  \"warning\": \"%s\"\n}\n",
+        "\"failure_model\": \"%s\",\n  \"warning\": \"%s\",\n  \"dt_critical\": %.10g,\n  "
+        "\"dt_undamped\": %.10g,\n  \"dt_gershgorin\": %.10g,\n  \"stability_safety\": %.10g,\n  "
+        "\"omega_max\": %.10g,\n  \"zeta_top_mode\": %.10g,\n  \"contact_damping_ratio\": "
+        "%.10g,\n  \"bond_damping_ratio\": %.10g,\n  \"lattice_thickness\": %.10g,\n  "
+        "\"mass_thickness\": %.10g,\n  \"stack_thickness\": %.10g\n}\n",
         c.case_.name.c_str(), static_cast<long long>(lat.count()), static_cast<long long>(bonds),
         static_cast<long long>(boundary), lat.nx(), lat.ny(), lat.nz(), lat.nz(), m.dt, m.dt_eq4,
         m.dt_stable, static_cast<long long>(m.steps), c.time.end_time, m.pile_natural_frequency_hz,
         m.pile_fixed ? "true" : "false", mem,
-        c.bond.model == FailureModel::Hybrid ? "hybrid" : "mohr_coulomb", warn.c_str());
+        c.bond.model == FailureModel::Hybrid ? "hybrid" : "mohr_coulomb", warn.c_str(),
+        m.stability.dt_critical, m.stability.dt_undamped, m.dt_gershgorin, c.time.stability_safety,
+        m.stability.omega_max, m.stability.zeta_top, m.damping_ratio, m.bond_damping_ratio,
+        m.lattice_thickness, m.mass_thickness, m.stack_thickness);
   } else {
     std::printf("case                 %s\n", c.case_.name.c_str());
     std::printf(
@@ -353,8 +360,23 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
     std::printf("bonds                %lld\n", static_cast<long long>(bonds));
     std::printf("boundary particles   %lld (%d rows on x-, y-, y+)\n",
                 static_cast<long long>(boundary), c.ice.boundary_rows);
-    std::printf("time step            %.4g s (eq. 4: %.4g s, stability bound %.4g s)\n", m.dt,
-                m.dt_eq4, m.dt_stable);
+    std::printf(
+        "time step            %.4g s; largest allowed %.4g s = %g x the damped critical %.4g s "
+        "(physics.md 2)\n",
+        m.dt, m.dt_stable, c.time.stability_safety, m.stability.dt_critical);
+    std::printf(
+        "  its parts          top lattice mode %.4g rad/s, damping ratio %.3f: undamped 2/omega "
+        "%.4g s, one-mode damped %.4g s; Gershgorin %.4g s, eq. 4 %.4g s (reference)\n",
+        m.stability.omega_max, m.stability.zeta_top, m.stability.dt_undamped,
+        m.stability.dt_one_mode, m.dt_gershgorin, m.dt_eq4);
+    std::printf(
+        "damping              contacts zeta_n %.3f (restitution %g as measured), bonds zeta "
+        "%.3f (bond.damping_ratio)\n",
+        m.damping_ratio, c.ice.restitution, m.bond_damping_ratio);
+    std::printf(
+        "ice thickness        %g m asked: %d layers, lattice thickness %.4g m (mass-equivalent "
+        "%.4g m, stack height %.4g m)\n",
+        c.ice.thickness, m.layers, m.lattice_thickness, m.mass_thickness, m.stack_thickness);
     std::printf("steps                %lld to t = %g s\n", static_cast<long long>(m.steps),
                 c.time.end_time);
     if (m.pile_fixed)

@@ -53,11 +53,23 @@ double ParticleSystem::maxDisplacementSq() {
   return m;
 }
 
+double ParticleSystem::maxSpeedSq() {
+  ParticleView v = m_host.view();
+  m_scratch.resize(static_cast<size_t>(v.n_owned));
+  forEachHost(v.n_owned, SpeedSq{v, m_scratch.data()});
+  double m = 0.0;
+  for (double d : m_scratch) m = std::max(m, d);
+  return m;
+}
+
 StepCounts ParticleSystem::counts() {
   StepCounts c;
   const int n = m_host.nOwned();
   for (int i = 0; i < n; ++i) {
-    c.failures += m_host.failures[static_cast<size_t>(i)];
+    const int tally = m_host.failures[static_cast<size_t>(i)];
+    c.failures += tallyTotal(tally);
+    c.failures_shear += tallyShear(tally);
+    c.failures_instant += tallyInstant(tally);
     c.overflow += m_host.overflow[static_cast<size_t>(i)];
     c.missing += m_host.missing[static_cast<size_t>(i)];
     c.touching += m_host.pile_touch[static_cast<size_t>(i)];

@@ -95,6 +95,10 @@ std::string inspect(const std::string& path, CheckpointInfo& info) {
       {"failures_total", h5::readInt64Attr(r, "failures_total", info.failures_total)},
       {"failures_since_sample",
        h5::readInt64Attr(r, "failures_since_sample", info.failures_since_sample)},
+      {"failures_shear_total",
+       h5::readInt64Attr(r, "failures_shear_total", info.failures_shear_total)},
+      {"failures_instant_total",
+       h5::readInt64Attr(r, "failures_instant_total", info.failures_instant_total)},
       {"rank_count", h5::readInt64Attr(r, "rank_count", info.rank_count)},
       {"particles", h5::readInt64Attr(r, "particles", info.particles)},
       {"config", h5::readStringAttr(r, "config", info.config)},
@@ -223,6 +227,8 @@ std::string CheckpointWriter::write(Simulation& sim) {
     h5::doubleAttr(r, "time_step", sim.model().dt);
     h5::int64Attr(r, "failures_total", sim.failuresTotal());
     h5::int64Attr(r, "failures_since_sample", sim.failuresSinceSample());
+    h5::int64Attr(r, "failures_shear_total", sim.failuresShearTotal());
+    h5::int64Attr(r, "failures_instant_total", sim.failuresInstantTotal());
     h5::int64Attr(r, "rank_count", m_comm.size());
     h5::int64Attr(r, "particles", total);
     h5::stringAttr(r, "config", toTomlString(c));
@@ -325,7 +331,9 @@ CheckpointInfo readCheckpointInfo(const std::string& path, const Communicator& c
                              static_cast<double>(info.failures_total),
                              static_cast<double>(info.failures_since_sample),
                              static_cast<double>(info.rank_count),
-                             static_cast<double>(info.particles)};
+                             static_cast<double>(info.particles),
+                             static_cast<double>(info.failures_shear_total),
+                             static_cast<double>(info.failures_instant_total)};
   comm.broadcast(num, 0);
   std::string hash = hashHex(info.config_hash);
   comm.broadcast(hash, 0);
@@ -340,6 +348,8 @@ CheckpointInfo readCheckpointInfo(const std::string& path, const Communicator& c
   info.failures_since_sample = static_cast<int64_t>(num[4]);
   info.rank_count = static_cast<int64_t>(num[5]);
   info.particles = static_cast<int64_t>(num[6]);
+  info.failures_shear_total = static_cast<int64_t>(num[7]);
+  info.failures_instant_total = static_cast<int64_t>(num[8]);
   info.config_hash = std::stoull(hash, nullptr, 16);
   return info;
 }
@@ -400,6 +410,7 @@ void restoreCheckpoint(Simulation& sim, const CheckpointInfo& info) {
   if (info.rank_count == sim.comm().size()) cuts = info.cuts;
   sim.restoreState(info.step, info.failures_total, info.failures_since_sample, info.pile_state,
                    cuts);
+  sim.restoreFailureCauses(info.failures_shear_total, info.failures_instant_total);
 }
 
 }  // namespace icedem

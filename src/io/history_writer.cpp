@@ -33,6 +33,8 @@ const Column kColumns[] = {
     {"bond_failures", "1", true},
     {"bond_failures_total", "1", true},
     {"pile_contacts", "1", true},
+    {"bond_failures_shear_total", "1", true},
+    {"bond_failures_instant_total", "1", true},
 };
 constexpr int kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
 
@@ -43,7 +45,8 @@ double realColumn(const HistorySample& s, int c) {
   return v[c];
 }
 int64_t intColumn(const HistorySample& s, int c) {
-  const int64_t v[] = {s.bond_failures, s.bond_failures_total, s.pile_contacts};
+  const int64_t v[] = {s.bond_failures, s.bond_failures_total, s.pile_contacts,
+                       s.bond_failures_shear_total, s.bond_failures_instant_total};
   return v[c - 12];
 }
 
@@ -148,6 +151,8 @@ HistoryWriter::HistoryWriter(const std::string& path, const HistoryAttributes& a
   scalarAttr(root, "sample_interval", at.sample_interval, H5T_NATIVE_DOUBLE);
   scalarAttr(root, "ice_speed", at.ice_speed, H5T_NATIVE_DOUBLE);
   scalarAttr(root, "ice_thickness", at.ice_thickness, H5T_NATIVE_DOUBLE);
+  scalarAttr(root, "ice_lattice_thickness", at.ice_lattice_thickness, H5T_NATIVE_DOUBLE);
+  scalarAttr(root, "ice_mass_thickness", at.ice_mass_thickness, H5T_NATIVE_DOUBLE);
   scalarAttr(root, "ice_compressive_strength", at.ice_compressive_strength, H5T_NATIVE_DOUBLE);
   scalarAttr(root, "pile_diameter", at.pile_diameter, H5T_NATIVE_DOUBLE);
   scalarAttr(root, "pile_mass", at.pile_mass, H5T_NATIVE_DOUBLE);

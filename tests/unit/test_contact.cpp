@@ -39,24 +39,38 @@ TEST(Contact, NormalStiffnessEq6) {
   EXPECT_NEAR(normalStiffness(e, 0.05, 0.0), M_PI * e * 0.05, kRel * M_PI * e);
 }
 
-TEST(Contact, DampingRatioInvertsUnclampedRestitution) {
-  // xi = -ln e / sqrt(pi^2 + ln^2 e) is the inverse of the linear damped
-  // oscillator's e = exp(-pi xi / sqrt(1 - xi^2)): check the identity.
-  for (double e : {0.1, 0.3, 0.5, 0.9, 0.999}) {
-    const double xi = dampingRatioFromRestitution(e);
-    EXPECT_GT(xi, 0.0);
-    EXPECT_NEAR(std::exp(-M_PI * xi / std::sqrt(1.0 - xi * xi)), e, kRel);
+TEST(Contact, DampingRatioInvertsTheClampedRestitution) {
+  // physics.md 3: zeta(e) inverts the restitution of the compression-only
+  // linear dashpot (Schwager & Poeschel 2008), over its three branches
+  // (zeta < 1/sqrt 2, up to 1, overdamped).
+  for (double e : {0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.9, 0.999}) {
+    const double zeta = dampingRatioFromRestitution(e);
+    EXPECT_GT(zeta, 0.0);
+    EXPECT_NEAR(clampedRestitution(zeta), e, 1e-10) << "e " << e;
   }
   EXPECT_EQ(dampingRatioFromRestitution(1.0), 0.0);  // elastic: no damping
+  // Known values (the closed form against a direct RK4 integration of the
+  // clamped impact, 2e4 steps, agreeing to 1e-8): zeta 0.253 -> 0.5027,
+  // 0.5 -> 0.2984, 0.9 -> 0.1553, 1.2 -> 0.1052 (the overdamped branch).
+  EXPECT_NEAR(clampedRestitution(0.253), 0.50269, 1e-5);
+  EXPECT_NEAR(clampedRestitution(0.5), 0.29844, 1e-5);
+  EXPECT_NEAR(clampedRestitution(0.9), 0.15528, 1e-5);
+  EXPECT_NEAR(clampedRestitution(1.2), 0.10521, 1e-5);
+  // Continuous where the branches meet.
+  EXPECT_NEAR(clampedRestitution(1.0 - 1e-9), clampedRestitution(1.0), 1e-6);
+  EXPECT_NEAR(clampedRestitution(1.0 + 1e-9), clampedRestitution(1.0), 1e-6);
+  EXPECT_NEAR(clampedRestitution(std::sqrt(0.5) - 1e-12),
+              clampedRestitution(std::sqrt(0.5) + 1e-12), 1e-9);
 }
 
-TEST(Contact, NormalDampingEq7) {
-  // Cn = xi sqrt(2 m_ij Kn) as printed in eq. 7 (physics.md §3), with
-  // m_ij = mi mj / (mi + mj); unequal masses separate m_ij from mi or the mean.
-  const double xi = 0.3, kn = 1.0e6;
-  EXPECT_NEAR(normalDamping(xi, kn, 2.0, 6.0), xi * std::sqrt(2.0 * 1.5 * kn), kRel * 1e3);
+TEST(Contact, NormalDampingIsAFractionOfCritical) {
+  // Cn = 2 zeta sqrt(m_ij Kn) (physics.md 3; eq. 7 as printed, xi sqrt(2 m_ij
+  // Kn), is sqrt(2) short of it), with m_ij = mi mj / (mi + mj); unequal
+  // masses separate m_ij from mi or the mean.
+  const double zeta = 0.3, kn = 1.0e6;
+  EXPECT_NEAR(normalDamping(zeta, kn, 2.0, 6.0), 2.0 * zeta * std::sqrt(1.5 * kn), kRel * 1e3);
   // Infinite mass partner (the pile): m_ij = mi.
-  EXPECT_NEAR(normalDamping(xi, kn, 2.0, 0.0), xi * std::sqrt(2.0 * 2.0 * kn), kRel * 1e3);
+  EXPECT_NEAR(normalDamping(zeta, kn, 2.0, 0.0), 2.0 * zeta * std::sqrt(2.0 * kn), kRel * 1e3);
 }
 
 TEST(Contact, NormalForceIsKnTimesOverlapPushingApart) {
@@ -198,7 +212,7 @@ Collision collide(double e, double steps_per_contact) {
   const double cn = normalDamping(dampingRatioFromRestitution(e), kn, m, m);
   const ContactLaw law{kn, cn, 0.1 * kn, 0.1 * cn, 0.2};
   const double zeta = cn / (2.0 * std::sqrt(mij * kn));
-  const double tc = M_PI / (std::sqrt(kn / mij) * std::sqrt(1.0 - zeta * zeta));
+  const double tc = M_PI / std::sqrt(kn / mij);  // the undamped half period
   const double dt = tc / steps_per_contact;
   const Vec3 n{1.0, 0.0, 0.0};
   const double v0 = 0.5;
@@ -216,7 +230,7 @@ Collision collide(double e, double steps_per_contact) {
     xb += dt * vbh;
     va = vah;
     vb = vbh;
-    for (int it = 0; it < 4; ++it) {  // 0.5 dt Cn / m ~ 1e-2: 4 passes reach 1e-8
+    for (int it = 0; it < 8; ++it) {  // 0.5 dt Cn / m <= 0.03 (e = 0.05): 8 passes reach 1e-12
       f = force(xa, xb, va, vb);
       va = vah + 0.5 * dt * f / m;
       vb = vbh - 0.5 * dt * f / m;
@@ -226,40 +240,24 @@ Collision collide(double e, double steps_per_contact) {
   return {(vb - va) / (2.0 * v0), zeta};
 }
 
-// Restitution of the linear spring-dashpot with a compression-only force
-// (Schwager & Poeschel 2007, Phys. Rev. E 75, 051304, zeta < 1/sqrt 2): the
-// contact ends where the force reaches zero, before the overlap does, so less
-// energy is lost than the unclamped exp(-pi zeta / sqrt(1 - zeta^2)).
-double clampedRestitution(double zeta) {
-  const double s = std::sqrt(1.0 - zeta * zeta);
-  return std::exp(-zeta / s * (M_PI - std::atan(2.0 * zeta * s / (1.0 - 2.0 * zeta * zeta))));
-}
-
 class Restitution : public ::testing::TestWithParam<double> {};
 
-TEST_P(Restitution, HeadOnCollisionMatchesClampedDashpot) {
+TEST_P(Restitution, HeadOnCollisionMeasuresTheInputRestitution) {
   const double e = GetParam();
   const Collision c = collide(e, 200.0);
-  // Tolerance 1e-3: the scheme is second order, (omega dt)^2 ~ (pi/200)^2 =
-  // 2.5e-4, times an O(0.1) constant; the last step, where the force crosses
-  // zero and is clamped mid-step, misses an impulse <= 1/2 Kn v dt^2, i.e.
-  // 1/2 (omega dt)^2 relative. Observed errors are ~1e-5. A dashpot of the
-  // wrong sign gives e > 1, a missing clamp gives exp(-pi zeta / sqrt(1-zeta^2))
-  // (0.44 instead of 0.50 for e = 0.3).
-  EXPECT_NEAR(c.e_measured, clampedRestitution(c.zeta), 1e-3) << "e input " << e;
+  // ice.restitution is what an impact measures (physics.md 3). Tolerance
+  // 1e-3: the scheme is second order, (omega dt)^2 ~ (pi/200)^2 = 2.5e-4,
+  // times an O(0.1) constant; the last step, where the force crosses zero
+  // and is clamped mid-step, misses an impulse <= 1/2 Kn v dt^2, i.e. 1/2
+  // (omega dt)^2 relative. A dashpot of the wrong sign gives e > 1; the
+  // unclamped inverse (the paper's xi(e)) gives 0.50 for e = 0.3, the
+  // printed eq. 7 without the factor 2 gives 0.64.
+  EXPECT_NEAR(c.e_measured, e, 1e-3) << "e input " << e;
+  EXPECT_NEAR(c.e_measured, clampedRestitution(c.zeta), 1e-3);
   EXPECT_LT(c.e_measured, 1.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Contact, Restitution, ::testing::Values(0.3, 0.5, 0.9));
-
-// The measured restitution should equal the input e (physics.md §3 calls e
-// the restitution coefficient). It does not: eq. 7 as printed,
-// Cn = xi sqrt(2 m_ij Kn), is sqrt(2) short of the critical-damping form
-// 2 xi sqrt(m_ij Kn) that xi(e) assumes, and xi(e) ignores the compression-only
-// clamp. Measured today: e = 0.3 -> 0.503, 0.5 -> 0.646, 0.9 -> 0.929. With
-// Cn = 2 xi sqrt(m_ij Kn) alone: 0.397, 0.550, 0.902. Meeting this needs both
-// the factor and a xi(e) that inverts clampedRestitution(); until the spec
-// decides, the test above pins the law as specified (docs/validation.md).
+INSTANTIATE_TEST_SUITE_P(Contact, Restitution, ::testing::Values(0.05, 0.3, 0.5, 0.9));
 
 }  // namespace
 }  // namespace icedem

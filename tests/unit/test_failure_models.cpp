@@ -30,7 +30,10 @@ constexpr double kGIIc = 350.0;
 
 BondLaw bohaiLaw() { return makeBondLaw(kR, 1.72e7, 1.72e6, 0.0, 0.0, 2.0 * kR); }
 MohrCoulombFailure mohrCoulomb() { return {kSigmaT, kCohesion, kMuB}; }
-HybridFractureFailure hybrid() { return {kSigmaT, kCohesion, kMuB, kGIc, kGIIc, 1.75}; }
+HybridFractureFailure hybrid() {
+  const BondLaw law = bohaiLaw();
+  return {kSigmaT, kCohesion, kMuB, kGIc, kGIIc, 1.75, law.knb, law.ksb, 1.5};
+}
 
 const Vec3 kN{0.0, 0.0, 1.0};
 const Vec3 kT{1.0, 0.0, 0.0};
@@ -151,11 +154,12 @@ TEST(HybridFracture, InitiationEllipseEq14) {
 
 TEST(HybridFracture, MixedModeEnergyBenzeggaghKenaneEq18) {
   const HybridFractureFailure h = hybrid();
-  EXPECT_NEAR(h.mixedModeEnergy(0.0), kGIc, kRel * kGIc);
-  EXPECT_NEAR(h.mixedModeEnergy(1.0), kGIIc, kRel * kGIIc);
+  EXPECT_NEAR(h.mixedModeEnergy(0.0, 0.0), kGIc, kRel * kGIc);
+  EXPECT_NEAR(h.mixedModeEnergy(1.0, 0.0), kGIIc, kRel * kGIIc);
   // 0.5^1.75 = 0.29730: 128.65 J/m^2 (linear mixing would give 192.5).
-  EXPECT_NEAR(h.mixedModeEnergy(0.5), kGIc + (kGIIc - kGIc) * std::pow(0.5, 1.75), kRel * kGIIc);
-  EXPECT_NEAR(h.mixedModeEnergy(0.5), 128.650, 1e-3);
+  EXPECT_NEAR(h.mixedModeEnergy(0.5, 0.0), kGIc + (kGIIc - kGIc) * std::pow(0.5, 1.75),
+              kRel * kGIIc);
+  EXPECT_NEAR(h.mixedModeEnergy(0.5, 0.0), 128.650, 1e-3);
 }
 
 TEST(HybridFracture, DamageCurveEq16StandardForm) {
@@ -177,28 +181,44 @@ TEST(HybridFracture, DamageCurveEq16StandardForm) {
   }
 }
 
-TEST(HybridFracture, InitiationRecordsTractionOpeningAndModeMix) {
+TEST(HybridFracture, ConfinementRaisesModeTwoEnergyWithTheSquareOfTheStrength) {
+  // GIIc' = GIIc (tau_s / c)^2: at 2 MPa of compression tau_s = 0.9 MPa.
+  const HybridFractureFailure h = hybrid();
+  const double s = (kCohesion + kMuB * 2.0e6) / kCohesion;
+  EXPECT_NEAR(h.confinedGiic(2.0e6), kGIIc * s * s, kRel * kGIIc * s * s);
+  EXPECT_NEAR(h.mixedModeEnergy(1.0, 2.0e6), kGIIc * s * s, kRel * kGIIc * s * s);
+  EXPECT_NEAR(h.mixedModeEnergy(0.0, 2.0e6), kGIc, kRel * kGIc);  // mode I unchanged
+}
+
+TEST(HybridFracture, InitiationRecordsWorkConjugateTractionOpeningAndEnergyModeMix) {
   const HybridFractureFailure h = hybrid();
   const BondLaw law = bohaiLaw();
   const double sigma = 0.8 * kSigmaT, tau = 0.7 * kCohesion;  // 0.64 + 0.49 > 1
   const double on = sigma / law.knb, os = tau / law.ksb;
   BondState s{};
-  EXPECT_FALSE(h.update(s, sigma, tau, 0.0, on, os));
-  EXPECT_NEAR(s.t0, std::hypot(sigma, tau), kRel * kSigmaT);  // eq. 15
-  EXPECT_NEAR(s.d0, std::hypot(on, os), kRel * os);
-  const double beta = os * os / (on * on + os * os);  // GII / (GI + GII)
-  EXPECT_NEAR(s.gc, h.mixedModeEnergy(beta), kRel * kGIIc);
+  EXPECT_EQ(h.update(s, sigma, tau, 0.0, on, os), kFailNone);
+  const double d0 = std::hypot(on, os);
+  EXPECT_NEAR(s.d0, d0, kRel * os);  // eq. 15
+  // t0 is the work conjugate of the equivalent opening (physics.md 5.2), not
+  // hypot(sigma, tau): t0 d0 = sigma dn + tau ds.
+  EXPECT_NEAR(s.t0 * s.d0, sigma * on + tau * os, kRel * tau * os);
+  // beta = GII / (GI + GII) with the energies of the two springs.
+  const double beta = tau * os / (sigma * on + tau * os);
+  EXPECT_NEAR(s.gc, h.mixedModeEnergy(beta, 0.0), kRel * kGIIc);
   EXPECT_EQ(s.damage, 0.0);  // at initiation: dmax = d0
 }
 
-TEST(HybridFracture, BelowTheSnapBackBoundFailsAtOnce) {
-  // Gc < tau0^2 / (2 kn_b) (11.5 J/m^2 here) means df < d0: no softening branch.
+TEST(HybridFracture, TheFloorKeepsASofteningBranchBelowTheSnapBackBound) {
+  // Gc = 5 J/m^2 < sigma_t^2 / (2 kn_b) = 11.5 J/m^2 would give df < d0 (a
+  // bond failing at once); the floor df >= min_softening d0 applies instead.
   HybridFractureFailure h = hybrid();
   h.gic = 5.0;
   const BondLaw law = bohaiLaw();
   BondState s{};
-  EXPECT_TRUE(h.update(s, 1.001 * kSigmaT, 0.0, 0.0, 1.001 * kSigmaT / law.knb, 0.0));
-  EXPECT_EQ(s.damage, 1.0);
+  const double sig = 1.001 * kSigmaT;
+  EXPECT_EQ(h.update(s, sig, 0.0, 0.0, sig / law.knb, 0.0), kFailNone);
+  EXPECT_NEAR(2.0 * s.gc / s.t0, h.min_softening * s.d0, 1e-12 * s.d0);
+  EXPECT_GT(s.gc, h.gic);
 }
 
 // A bond pulled (mode I: a stretch) or sheared (mode II: a tangential
@@ -224,7 +244,7 @@ Pull pullApart(bool shear, double du, int max_steps) {
     const double dist = shear ? law.length : law.length + i * du;
     const Vec3 v = shear ? (du / dt) * kT : Vec3{0.0, 0.0, 0.0};
     const BondLoad L = parallelBond(law, kN, dist, v, {0, 0, 0}, p.state, dt);
-    p.failed = h.update(p.state, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s);
+    p.failed = h.update(p.state, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s) != kFailNone;
     const double f_undamaged = shear ? norm(L.fs_a) : L.fn;
     const double f = p.failed ? 0.0 : (1.0 - p.state.damage) * f_undamaged;
     p.work += 0.5 * (f_prev + f) * du;
@@ -277,7 +297,7 @@ TEST(HybridFracture, SecantUnloadingDamageNeverHeals) {
   BondState s{};
   auto at = [&](double u) {  // stretch u, quasi-static
     const BondLoad L = parallelBond(law, kN, law.length + u, {0, 0, 0}, {0, 0, 0}, s, 1e-5);
-    EXPECT_FALSE(h.update(s, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s));
+    EXPECT_EQ(h.update(s, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s), kFailNone);
     return (1.0 - s.damage) * L.fn;
   };
   // Load in small steps past initiation to 2 d0.

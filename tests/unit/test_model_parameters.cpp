@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "icedem/model_parameters.hpp"
+#include "icedem/physics/contact.hpp"
 
 #ifndef ICEDEM_SOURCE_DIR
 #error "tests/CMakeLists.txt must define ICEDEM_SOURCE_DIR"
@@ -63,16 +64,17 @@ TEST(ModelParameters, BohaiContactLaws) {
   // Kn recovers the given kn; Ks = 0.1 Kn = Table 1's ks.
   EXPECT_NEAR(p.ice_contact.kn, 1.72e7, 1e-6);
   EXPECT_NEAR(p.ice_contact.ks, 1.72e6, 1e-7);
-  const double le = std::log(0.3);
-  const double xi = -le / std::sqrt(M_PI * M_PI + le * le);
-  EXPECT_DOUBLE_EQ(p.damping_ratio, xi);
-  EXPECT_NEAR(p.ice_contact.cn, xi * std::sqrt(2.0 * (p.mass / 2.0) * 1.72e7), 1e-9);
+  // zeta gives the measured restitution 0.3 of the clamped contact (physics.md 3).
+  const double xi = p.damping_ratio;
+  EXPECT_NEAR(clampedRestitution(xi), 0.3, 1e-10);
+  EXPECT_NEAR(xi, 0.4972, 1e-4);
+  EXPECT_NEAR(p.ice_contact.cn, 2.0 * xi * std::sqrt((p.mass / 2.0) * 1.72e7), 1e-9);
   EXPECT_DOUBLE_EQ(p.ice_contact.cs, 0.1 * p.ice_contact.cn);
   EXPECT_DOUBLE_EQ(p.ice_contact.mu, 0.2);
   // The pile is a body of infinite radius and mass: Kn = pi E r, m_ij = m.
   EXPECT_DOUBLE_EQ(p.pile_contact.kn, M_PI * p.youngs_modulus * p.radius);
   EXPECT_NEAR(p.pile_contact.kn, 2.0 * 1.72e7, 1e-6);
-  EXPECT_NEAR(p.pile_contact.cn, xi * std::sqrt(2.0 * p.mass * p.pile_contact.kn), 1e-9);
+  EXPECT_NEAR(p.pile_contact.cn, 2.0 * xi * std::sqrt(p.mass * p.pile_contact.kn), 1e-9);
   EXPECT_DOUBLE_EQ(p.pile_contact.ks, 0.1 * p.pile_contact.kn);
   EXPECT_DOUBLE_EQ(p.pile_contact.mu, 0.15);
   EXPECT_DOUBLE_EQ(p.boundary_kn, p.ice_contact.kn);
@@ -101,19 +103,62 @@ TEST(ModelParameters, BohaiBondAndSnapBackBounds) {
 
 TEST(ModelParameters, BohaiTimeStepAndNeighbours) {
   const ModelParameters p = deriveModel(input("bohai_hybrid"));
-  EXPECT_LT(rel(p.dt_eq4, 1.69e-5), 0.01) << p.dt_eq4;
-  // The Gershgorin bound with rotation (timestep.hpp): the translational row
-  // 12 (2 * 2 Kn + (2 + 2/sqrt(0.4)) * 2 Ks) / m dominates; 1.292e-5 s is
-  // below eq. 4, so the default step is the bound (docs/validation.md).
+  EXPECT_LT(rel(p.dt_eq4, 1.69e-5), 0.01) << p.dt_eq4;  // reported only
+  // The Gershgorin bound (timestep.hpp), reported: the translational row
+  // 12 (2 * 2 Kn + (2 + 2/sqrt(0.4)) * 2 Ks) / m dominates.
   const double row = 12.0 * (4.0 * 1.72e7 + (2.0 + 2.0 / std::sqrt(0.4)) * 2.0 * 1.72e6) / p.mass;
-  EXPECT_LT(rel(p.dt_stable, 2.0 / std::sqrt(row)), 1e-9);
-  EXPECT_LT(rel(p.dt_stable, 1.292e-5), 1e-3);
+  EXPECT_LT(rel(p.dt_gershgorin, 2.0 / std::sqrt(row)), 1e-9);
+  // The step: 0.8 x the damped critical step of the lattice (physics.md 2).
+  // 1.169e-5 s with the contact at zeta 0.497 (e = 0.3 measured) and the
+  // bonds at 0.05; the top mode (8.23e4 rad/s) has damping ratio 0.80, and
+  // its one-mode bound (2/w)(sqrt(1 + z^2) - z) agrees with the Bloch
+  // analysis within 0.1 % (docs/validation.md).
+  EXPECT_LT(rel(p.stability.dt_critical, 1.169e-5), 2e-3) << p.stability.dt_critical;
+  EXPECT_LT(rel(p.stability.dt_one_mode, p.stability.dt_critical), 2e-3);
+  EXPECT_DOUBLE_EQ(p.dt_stable, 0.8 * p.stability.dt_critical);
   EXPECT_DOUBLE_EQ(p.dt, p.dt_stable);
   EXPECT_EQ(p.steps, static_cast<int64_t>(std::ceil(20.0 / p.dt)));
   EXPECT_DOUBLE_EQ(p.skin, 0.2 * 0.0448);
   EXPECT_DOUBLE_EQ(p.cutoff, 0.0448 + 0.2 * 0.0448);
   EXPECT_DOUBLE_EQ(p.water.density, 1035.0);
   EXPECT_DOUBLE_EQ(p.water.drag, 0.05);
+}
+
+TEST(ModelParameters, TheDampedBoundReproducesTheIndependentBlochAnalysis) {
+  // The review that found the old default unstable (issue 14) computed the
+  // damped limit ~1.23e-5 s for the Bohai elements with the old damping
+  // (contact and bond dashpots both at 0.253 of critical); the old default
+  // 1.29e-5 s was above it. Same inputs here: zeta 0.253 is restitution
+  // 0.50269 of the clamped contact.
+  const ModelParameters p =
+      deriveModel(input("bohai_hybrid", {"ice.restitution=0.50269", "bond.damping_ratio=0.253"}));
+  EXPECT_NEAR(p.damping_ratio, 0.253, 1e-4);
+  EXPECT_LT(rel(p.stability.dt_critical, 1.23e-5), 5e-3) << p.stability.dt_critical;
+  EXPECT_LT(p.stability.dt_critical, 1.29e-5);
+}
+
+TEST(ModelParameters, TheBoundFallsWithDampingAndScalesWithTheElement) {
+  // Heavier damping, smaller step: the bound must see the dashpots.
+  const double base = deriveModel(input("bohai_hybrid")).stability.dt_critical;
+  const double heavy =
+      deriveModel(input("bohai_hybrid", {"ice.restitution=0.05"})).stability.dt_critical;
+  const double light =
+      deriveModel(input("bohai_hybrid", {"ice.restitution=0.9", "bond.damping_ratio=0"}))
+          .stability.dt_critical;
+  EXPECT_LT(heavy, 0.5 * base);
+  EXPECT_GT(light, 1.5 * base);
+  // Undamped, the bound is 2 / omega_max and the one-mode formula is exact.
+  const ModelParameters u =
+      deriveModel(input("bohai_hybrid", {"ice.restitution=1", "bond.damping_ratio=0"}));
+  EXPECT_LT(rel(u.stability.dt_critical, 2.0 / u.stability.omega_max), 1e-4);
+  // Same laws at another scale: omega ~ sqrt(Kn / m) ~ 1 / D for fixed E and
+  // rho, so dt scales with D (wind turbine 0.11 m vs Bohai 0.0448 m elements,
+  // both E = 4.89e8 Pa? The wind turbine case sets its own kn: compare the
+  // ratio to sqrt(m / Kn)).
+  const ModelParameters b = deriveModel(input("bohai_hybrid"));
+  const ModelParameters w = deriveModel(input("wind_turbine"));
+  const double tb = std::sqrt(b.mass / b.ice_contact.kn), tw = std::sqrt(w.mass / w.ice_contact.kn);
+  EXPECT_LT(rel(w.stability.dt_critical / b.stability.dt_critical, tw / tb), 1e-3);
 }
 
 TEST(ModelParameters, BohaiLegIsFixed) {
@@ -127,9 +172,9 @@ TEST(ModelParameters, BohaiLegIsFixed) {
 
 TEST(ModelParameters, StepsCountDoesNotOvershootAnExactMultiple) {
   const ModelParameters p =
-      deriveModel(input("bohai_hybrid", {"time.dt=1e-5", "time.end_time=1.0"}));
-  EXPECT_DOUBLE_EQ(p.dt, 1e-5);
-  EXPECT_EQ(p.steps, 100000);
+      deriveModel(input("bohai_hybrid", {"time.dt=5e-6", "time.end_time=1.0"}));
+  EXPECT_DOUBLE_EQ(p.dt, 5e-6);
+  EXPECT_EQ(p.steps, 200000);
 }
 
 TEST(ModelParameters, WindTurbineSnapBackBound) {
@@ -169,9 +214,9 @@ TEST(ModelParameters, RotationalKeysOverrideTheDefaults) {
 TEST(ModelParameters, DemoPileRingsAtTenHertz) {
   const ModelParameters p = deriveModel(input("demo"));
   EXPECT_LT(rel(p.pile_natural_frequency_hz, 10.07), 1e-3);
-  // Small: 1,620 elements x < 80,000 steps ~ 1.3e8 particle-steps, one to
+  // Small: 1,620 elements x < 110,000 steps ~ 1.8e8 particle-steps, about
   // two minutes on 2 cores at ~7e5 particle-steps/s per core (docs/benchmarks.md).
-  EXPECT_LT(p.steps, 80000);
+  EXPECT_LT(p.steps, 110000);
 }
 
 TEST(ModelParameters, ModulusOrStiffnessExactlyOne) {
@@ -192,17 +237,21 @@ TEST(ModelParameters, ModulusOrStiffnessExactlyOne) {
 }
 
 TEST(ModelParameters, TimeStepAboveTheBoundIsAnErrorNamingBoth) {
-  Config c = input("bohai_hybrid", {"time.dt=3e-5"});
+  Config c = input("bohai_hybrid", {"time.dt=1e-5"});
   const ConfigError e = deriveError(c);
   EXPECT_EQ(e.key(), "time.dt");
-  EXPECT_EQ(e.value(), "3e-5");
-  EXPECT_TRUE(contains(e.what(), "dt_stable = 1.292e-05")) << e.what();
-  // Without time.dt the step is the smaller of eq. 4 and the bound.
+  EXPECT_EQ(e.value(), "1e-5");
+  EXPECT_TRUE(contains(e.what(), "dt_max = 9.352e-06")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "1.169e-05")) << e.what();
+  // At the bound: accepted. eq. 4 no longer sets the step (reference only).
+  c.time.dt = 9.3e-6;
+  EXPECT_DOUBLE_EQ(deriveModel(c).dt, 9.3e-6);
   c.time.dt = 0.0;
-  c.time.gamma = 0.05;  // eq. 4 below the bound: taken as it is
-  EXPECT_DOUBLE_EQ(deriveModel(c).dt, deriveModel(c).dt_eq4);
-  c.time.gamma = 0.5;  // eq. 4 above the bound: the bound
+  c.time.gamma = 0.05;
   EXPECT_DOUBLE_EQ(deriveModel(c).dt, deriveModel(c).dt_stable);
+  // A lower safety factor lowers the step.
+  c.time.stability_safety = 0.5;
+  EXPECT_DOUBLE_EQ(deriveModel(c).dt, 0.5 * deriveModel(c).stability.dt_critical);
 }
 
 TEST(ModelParameters, FractureEnergyAtOrBelowTheSnapBackBoundIsAnError) {

@@ -30,7 +30,7 @@ class CheckpointError : public std::runtime_error {
 
 /// Layout version of checkpoint files (root attribute `format_version`).
 /// Raise it whenever a dataset is added, removed or changes meaning.
-constexpr int64_t kCheckpointFormatVersion = 1;
+constexpr int64_t kCheckpointFormatVersion = 2;  // 2: failure totals by cause
 
 /// FNV-1a 64-bit hash of the configuration's TOML (toTomlString) with the
 /// keys that may legitimately differ on a restart normalised: time.end_time,
@@ -47,7 +47,8 @@ struct CheckpointInfo {
   int64_t step = 0;
   double time = 0.0;  ///< [s] = step * dt
   int64_t failures_total = 0, failures_since_sample = 0;
-  int64_t rank_count = 0;          ///< ranks that wrote it
+  int64_t failures_shear_total = 0, failures_instant_total = 0;  ///< by cause (physics.md §5)
+  int64_t rank_count = 0;                                        ///< ranks that wrote it
   int64_t particles = 0;           ///< N: rows of every particle dataset
   std::string config;              ///< resolved configuration (TOML) of the run
   uint64_t config_hash = 0;        ///< configHash of that configuration

@@ -16,6 +16,7 @@ struct HistorySample {
   double pile_x = 0, pile_y = 0, pile_rotation = 0, pile_vx = 0, pile_vy = 0, pile_omega = 0;
   double ice_speed = 0, relative_velocity = 0;
   int64_t bond_failures = 0, bond_failures_total = 0, pile_contacts = 0;
+  int64_t bond_failures_shear_total = 0, bond_failures_instant_total = 0;
 };
 
 /// Root attributes of the history file.
@@ -25,6 +26,7 @@ struct HistoryAttributes {
   double time_step = 0, sample_interval = 0, ice_speed = 0, ice_thickness = 0;
   double ice_compressive_strength = 0, pile_diameter = 0, pile_mass = 0, pile_stiffness = 0;
   double pile_damping_ratio = 0, pile_natural_frequency_hz = 0;
+  double ice_lattice_thickness = 0, ice_mass_thickness = 0;  ///< the sheet's (physics.md 1)
 };
 
 /// The configuration (resolved TOML) stored in the history file at `path`;

@@ -82,8 +82,9 @@ ICEDEM_HD ICEDEM_INLINE void storeBond(const ParticleView& p, int slot, const Bo
 struct PairKinematics {
   Vec3 n;
   double dist;
-  Vec3 v_rel;  ///< b's contact point minus a's [m/s]
-  Vec3 w_rel;  ///< wb - wa [rad/s]
+  Vec3 v_rel;     ///< b's contact point minus a's [m/s]
+  Vec3 w_rel;     ///< wb - wa [rad/s]
+  double spin_n;  ///< mean spin about n, n . (wa + wb) / 2 [rad/s]
 };
 
 ICEDEM_HD ICEDEM_INLINE PairKinematics pairKinematics(const ParticleView& p, int a, int b,
@@ -95,6 +96,7 @@ ICEDEM_HD ICEDEM_INLINE PairKinematics pairKinematics(const ParticleView& p, int
   const Vec3 wa = spinOf(p, a), wb = spinOf(p, b);
   k.v_rel = (velocityOf(p, b) + cross(wb, (-r) * k.n)) - (velocityOf(p, a) + cross(wa, r * k.n));
   k.w_rel = wb - wa;
+  k.spin_n = 0.5 * dot(wa + wb, k.n);
   return k;
 }
 
@@ -137,15 +139,15 @@ struct BondForceSum {
       const PairKinematics q = i_is_a ? pairKinematics(p, i, j, r) : pairKinematics(p, j, i, r);
       const BondState was = loadBond(p, slot);
       BondState st = was;
-      const BondLoad L = parallelBond(s.bond, q.n, q.dist, q.v_rel, q.w_rel, st, s.dt);
-      const bool broken =
+      const BondLoad L = parallelBond(s.bond, q.n, q.dist, q.v_rel, q.w_rel, st, s.dt, q.spin_n);
+      const int failure =
           s.hybrid ? s.hybrid_failure.update(st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s)
-                   : s.mohr_coulomb.breaks(L.sigma, L.tau, L.sigma_c);
+                   : s.mohr_coulomb.failure(L.sigma, L.tau, L.sigma_c);
       storeBond(p, slot, was, st);
-      if (broken) {
-        // Instant and irreversible; counted once, by the lower gid.
+      if (failure != kFailNone) {
+        // Irreversible; counted once, by the lower gid, with its cause.
         p.bond_status[slot] = kBondBroken;
-        if (i_is_a) ++fails;
+        if (i_is_a) fails = tallyFailure(fails, failure);
         continue;
       }
       const BondForces F = bondForces(L, st.damage, r, r, q.n);

@@ -3,6 +3,8 @@
 /// Velocity Verlet (physics.md §2), one particle per call: a half kick and a
 /// drift, then after the forces a second half kick. Boundary elements have
 /// their x velocity prescribed (physics.md §7).
+#include <cmath>
+
 #include "icedem/core/hd.hpp"
 #include "icedem/kernels/step_params.hpp"
 #include "icedem/particle_view.hpp"
@@ -57,6 +59,17 @@ struct DisplacementSq {
   ICEDEM_HD void operator()(int i) const {
     const double dx = p.x[i] - p.xr[i], dy = p.y[i] - p.yr[i], dz = p.z[i] - p.zr[i];
     out[i] = dx * dx + dy * dy + dz * dz - p.slack2[i];
+  }
+};
+
+/// Squared speed of a particle for the run-time guard (physics.md §2): a
+/// non-finite velocity reads as +infinity, so a maximum finds it.
+struct SpeedSq {
+  ParticleView p;
+  double* out;
+  ICEDEM_HD void operator()(int i) const {
+    const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    out[i] = (v2 == v2) ? v2 : HUGE_VAL;  // NaN != NaN
   }
 };
 

@@ -3,12 +3,36 @@
 /// The state one parallel bond carries between steps, as a value type. The
 /// particle store keeps it in struct-of-arrays slots; kernels load a
 /// BondState, update it and store it back.
+#include "icedem/core/hd.hpp"
 #include "icedem/core/vec3.hpp"
 
 namespace icedem {
 
 /// Bond slot status codes.
 enum BondStatus : int { kBondEmpty = 0, kBondIntact = 1, kBondBroken = 2 };
+
+/// Why a bond failed (physics.md §5), as the failure laws report it: 0 for
+/// a bond that holds, else the mode (tension or shear) plus the flag
+/// kFailInstant when it failed in the step its damage began (hybrid: a
+/// bond loaded past its whole softening branch within one step; Mohr-Coulomb
+/// bonds always fail so).
+enum BondFailure : int {
+  kFailNone = 0,
+  kFailTension = 1,  ///< tension-dominated: sigma_max > sigma_t, or mode mix beta < 1/2
+  kFailShear = 2,    ///< shear-dominated
+  kFailInstant = 4,  ///< flag: no softening step before failure
+};
+
+/// A particle's failures in one step, counted once per pair (by the lower
+/// gid), packed into one int: total, shear-dominated and instant counts, a
+/// byte each (at most kMaxBonds = 12 a particle). Tension = total - shear.
+ICEDEM_HD ICEDEM_INLINE int tallyFailure(int tally, int cause) {
+  return tally + 1 + ((cause & kFailShear) ? (1 << 8) : 0) +
+         ((cause & kFailInstant) ? (1 << 16) : 0);
+}
+ICEDEM_HD ICEDEM_INLINE int tallyTotal(int tally) { return tally & 0xff; }
+ICEDEM_HD ICEDEM_INLINE int tallyShear(int tally) { return (tally >> 8) & 0xff; }
+ICEDEM_HD ICEDEM_INLINE int tallyInstant(int tally) { return (tally >> 16) & 0xff; }
 
 struct BondState {
   Vec3 us;        ///< accumulated shear displacement of b relative to a [m]

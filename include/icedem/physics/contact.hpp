@@ -16,11 +16,45 @@ struct ContactLaw {
   double mu;  ///< Coulomb friction coefficient [-], eq. 8
 };
 
-/// Damping ratio from the restitution coefficient e (0 < e <= 1):
-/// xi = -ln e / sqrt(pi^2 + ln^2 e).
+/// Restitution of a normal impact under the linear spring-dashpot with the
+/// compression-only clamp (the contact ends when the force, not the overlap,
+/// reaches zero), as a function of the damping ratio zeta = Cn / (2
+/// sqrt(m_ij Kn)): Schwager & Poeschel, Phys. Rev. E 78, 051304 (2008),
+/// eqs. 13-15. Without the clamp it would be exp(-pi zeta / sqrt(1 -
+/// zeta^2)); the clamp ends the contact earlier, so the measured value is
+/// higher (0.50 instead of 0.44 at zeta = 0.253, docs/validation.md).
+ICEDEM_HD ICEDEM_INLINE double clampedRestitution(double zeta) {
+  if (zeta <= 0.0) return 1.0;
+  if (zeta < 1.0) {
+    const double w = sqrt(1.0 - zeta * zeta);
+    const double x = 2.0 * zeta * w;
+    const double y = 1.0 - 2.0 * zeta * zeta;
+    // pi - atan(x / y) for y > 0, atan(x / -y) for y < 0: one atan2 covers
+    // both branches of the paper's case split (zeta below and above 1/sqrt 2).
+    return exp(-(zeta / w) * (M_PI - atan2(x, y)));
+  }
+  if (zeta == 1.0) return exp(-2.0);  // the limit of both neighbouring branches
+  const double big = sqrt(zeta * zeta - 1.0);
+  return exp(-(zeta / big) * log((zeta + big) / (zeta - big)));
+}
+
+/// Damping ratio zeta whose clamped impact has restitution e (0 < e <= 1):
+/// the inverse of clampedRestitution, which falls monotonically from 1 at
+/// zeta = 0 towards 0 as zeta grows (bisection on log zeta, to 1e-12).
+/// physics.md §3: ice.restitution is the restitution an impact of two
+/// elements measures, not the parameter of a formula that ignores the clamp.
 ICEDEM_HD ICEDEM_INLINE double dampingRatioFromRestitution(double e) {
-  const double le = log(e);
-  return -le / sqrt(M_PI * M_PI + le * le);
+  if (e >= 1.0) return 0.0;
+  double lo = 0.0, hi = 1.0;
+  while (clampedRestitution(hi) > e) hi *= 2.0;
+  for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (clampedRestitution(mid) > e)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 /// Kn = pi E Ri Rj / (Ri + Rj) (eq. 6, the paper misprints the denominator);
@@ -30,10 +64,11 @@ ICEDEM_HD ICEDEM_INLINE double normalStiffness(double youngs_modulus, double ri,
   return M_PI * youngs_modulus * ri * rj / (ri + rj);
 }
 
-/// Cn = xi sqrt(2 m_ij Kn); mj <= 0 stands for infinite mass (m_ij = mi).
-ICEDEM_HD ICEDEM_INLINE double normalDamping(double xi, double kn, double mi, double mj) {
+/// Cn = 2 zeta sqrt(m_ij Kn) (zeta the fraction of critical damping of the
+/// pair's normal oscillation); mj <= 0 stands for infinite mass (m_ij = mi).
+ICEDEM_HD ICEDEM_INLINE double normalDamping(double zeta, double kn, double mi, double mj) {
   const double mij = (mj <= 0.0) ? mi : mi * mj / (mi + mj);
-  return xi * sqrt(2.0 * mij * kn);
+  return 2.0 * zeta * sqrt(mij * kn);
 }
 
 /// The result of one contact evaluation, forces on body a (the body with the

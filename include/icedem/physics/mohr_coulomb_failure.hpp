@@ -3,6 +3,7 @@
 /// Tensile-shear bond failure with a Mohr-Coulomb shear strength
 /// (paper eq. 13, physics.md §5.1).
 #include "icedem/core/hd.hpp"
+#include "icedem/physics/bond_state.hpp"
 
 namespace icedem {
 
@@ -19,6 +20,15 @@ struct MohrCoulombFailure {
   /// (physics.md §5.1: the paper's "and" is not the cited model).
   ICEDEM_HD bool breaks(double sigma_max, double tau_max, double sigma_c) const {
     return sigma_max > tensile_strength || tau_max > shearStrength(sigma_c);
+  }
+
+  /// The failure code of a bond (BondFailure): tension when sigma_max >
+  /// sigma_t (checked first), else shear when tau_max > tau_s; always
+  /// instant (no softening in this model).
+  ICEDEM_HD int failure(double sigma_max, double tau_max, double sigma_c) const {
+    if (sigma_max > tensile_strength) return kFailTension | kFailInstant;
+    if (tau_max > shearStrength(sigma_c)) return kFailShear | kFailInstant;
+    return kFailNone;
   }
 };
 

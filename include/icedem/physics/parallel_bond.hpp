@@ -17,13 +17,13 @@ struct BondLaw {
   double polar;   ///< J = pi Rb^4 / 2 [m^4] (eq. 12)
   double knb;     ///< normal stiffness per unit area kn_b [Pa/m]
   double ksb;     ///< shear stiffness per unit area ks_b [Pa/m]
-  double cn;      ///< normal viscous damping [N s/m] (the contact's Cn)
-  double cs;      ///< shear viscous damping [N s/m] (the contact's Cs)
+  double cn;      ///< normal viscous damping [N s/m] (bond.damping_ratio, physics.md §4)
+  double cs;      ///< shear viscous damping [N s/m] (cn times ice.shear_damping_ratio)
   double length;  ///< bond length at bonding L0 [m]
 };
 
-/// Builds the law from the disc radius and the contact stiffnesses
-/// (kn_b = Kn / A, ks_b = Ks / A, physics.md §4).
+/// Builds the law from the disc radius, the contact stiffnesses (kn_b = Kn /
+/// A, ks_b = Ks / A, physics.md §4) and the bond's own dashpots.
 ICEDEM_HD ICEDEM_INLINE BondLaw makeBondLaw(double rb, double kn, double ks, double cn, double cs,
                                             double length) {
   BondLaw b{};
@@ -53,6 +53,15 @@ struct BondLoad {
   double open_s;   ///< equivalent shear opening tau/ks_b [m]
 };
 
+/// Turns a vector v lying in the plane normal to the unit vector n about n by
+/// the angle whose half-tangent is t: v (1 - t^2)/(1 + t^2) + n x v 2t/(1 + t^2)
+/// (Cayley form of the rotation: exactly length-preserving, no trigonometry;
+/// with t = phi / 2 the angle is 2 atan(phi / 2) = phi - phi^3/12 + ...).
+ICEDEM_HD ICEDEM_INLINE Vec3 turnAbout(Vec3 v, Vec3 n, double t) {
+  const double q = 1.0 / (1.0 + t * t);
+  return ((1.0 - t * t) * q) * v + (2.0 * t * q) * cross(n, v);
+}
+
 /// Advances the accumulated deformation of a bond by one step and returns the
 /// undamaged loads and stresses.
 /// \param n       unit vector from a to b
@@ -60,18 +69,24 @@ struct BondLoad {
 /// \param v_rel   velocity of b's material point at the disc minus a's [m/s]
 /// \param w_rel   angular velocity of b minus a [rad/s]
 /// \param s       bond state, its deformation updated in place
+/// \param spin_n  the pair's mean spin about n, n . (wa + wb) / 2 [rad/s]
 ICEDEM_HD ICEDEM_INLINE BondLoad parallelBond(const BondLaw& law, Vec3 n, double dist, Vec3 v_rel,
-                                              Vec3 w_rel, BondState& s, double dt) {
+                                              Vec3 w_rel, BondState& s, double dt,
+                                              double spin_n = 0.0) {
   BondLoad L{};
-  // Accumulated deformation, kept as state and rotated with the bond axis.
+  // Accumulated deformation, kept as state and carried with the pair: the
+  // tangential vectors are brought into the plane normal to the new axis
+  // (the axis' own rotation) and turned about it by the pair's mean spin, so
+  // a rigidly rotating pair keeps its bond loads (physics.md §4).
   const double un = dist - law.length;  // elongation, tension positive (exact, no drift)
   const double vn = dot(v_rel, n);
   const Vec3 vt = v_rel - vn * n;
-  s.us = rotateIntoPlane(s.us, n) + dt * vt;
+  const double half_turn = 0.5 * dt * spin_n;
+  s.us = turnAbout(rotateIntoPlane(s.us, n), n, half_turn) + dt * vt;
   const double wn = dot(w_rel, n);
   const Vec3 wt = w_rel - wn * n;
   s.tn += dt * wn;
-  s.ts = rotateIntoPlane(s.ts, n) + dt * wt;
+  s.ts = turnAbout(rotateIntoPlane(s.ts, n), n, half_turn) + dt * wt;
 
   // physics.md §4: Fn = kn_b A un, Fs = -ks_b A us (on b), Mn = -ks_b J tn,
   // Ms = -kn_b I ts (on b).
