@@ -181,18 +181,25 @@ ModelParameters deriveModel(const Config& c) {
   p.dt_gershgorin = stableTimeStep(p.mass, kn, ks, c.bond.radius_multiplier);
   p.stability =
       dampedStabilityBound(LatticeLaws{p.mass, p.inertia, r, p.ice_contact, p.bond, true});
-  p.dt_stable = c.time.stability_safety * p.stability.dt_critical;
+  // An element on the pile or on a boundary spring is a grounded oscillator
+  // of its own, outside the lattice analysis: a heavily damped pile contact
+  // (pile.restitution 0.01: zeta 5.2) is unstable at the lattice's step.
+  p.dt_pile_contact = groundedTimeStep(p.mass, p.pile_contact.kn, p.pile_contact.cn);
+  p.dt_boundary = groundedTimeStep(p.mass, p.boundary_kn, p.boundary_cn);
+  p.dt_critical = std::min({p.stability.dt_critical, p.dt_pile_contact, p.dt_boundary});
+  p.dt_stable = c.time.stability_safety * p.dt_critical;
   if (c.time.dt > 0.0) {
     p.dt = c.time.dt;
     if (p.dt > p.dt_stable)
-      throw ConfigError(
-          "time.dt", asWritten(p.dt),
-          "above the damped stability bound dt_max = " + num(p.dt_stable) +
-              " s (time.stability_safety " + asWritten(c.time.stability_safety) +
-              " x the critical " + num(p.stability.dt_critical) +
-              " s of the bonded lattice with its dashpots; `icedem info` shows its parts): choose "
-              "time.dt <= " +
-              num(p.dt_stable, 3) + ", or 0 for the default");
+      throw ConfigError("time.dt", asWritten(p.dt),
+                        "above the damped stability bound dt_max = " + num(p.dt_stable) +
+                            " s (time.stability_safety " + asWritten(c.time.stability_safety) +
+                            " x the critical " + num(p.dt_critical) +
+                            " s, the smallest of the bonded lattice's with its dashpots, an "
+                            "element's on the pile contact "
+                            "and on a boundary spring; `icedem info` shows the parts): choose "
+                            "time.dt <= " +
+                            num(p.dt_stable, 3) + ", or 0 for the default");
   } else {
     p.dt = p.dt_stable;
   }

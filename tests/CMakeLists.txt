@@ -18,7 +18,8 @@ set_tests_properties(analysis_tools PROPERTIES LABELS unit)
 # MPI tests: one binary registered at 1, 2 and 3 ranks.
 set(ICEDEM_MPIRUN ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG})
 set(ICEDEM_MPIFLAGS --allow-run-as-root --oversubscribe --bind-to none)
-add_executable(mpi_tests mpi/mpi_main.cpp mpi/test_slab_exchange.cpp mpi/test_sheet_at_rest.cpp)
+add_executable(mpi_tests mpi/mpi_main.cpp mpi/test_slab_exchange.cpp mpi/test_sheet_at_rest.cpp
+                         mpi/test_energy_conservation.cpp)
 target_link_libraries(mpi_tests PRIVATE icedem_core GTest::gtest)
 target_compile_options(mpi_tests PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS})
 target_compile_definitions(mpi_tests PRIVATE ICEDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -56,6 +57,16 @@ add_test(NAME regression_demo
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/demo_short.sh $<TARGET_FILE:icedem>
                  ${CMAKE_SOURCE_DIR}/inputs/demo.toml ${CMAKE_CURRENT_BINARY_DIR}/regression_demo ${ICEDEM_PYTHON})
 set_tests_properties(regression_demo PROPERTIES LABELS regression PROCESSORS 2
+                     ENVIRONMENT OMP_NUM_THREADS=1)
+
+# issue 14: the default step is stable in the stiffest state for every legal
+# damping input (0 failures of unbreakable bonds, no element above 2 m/s), and
+# the run-time guard stops a run with one line and exit 1, history kept.
+add_test(NAME regression_confined_block
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/confined_block.sh $<TARGET_FILE:icedem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cases/confined_block.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/confined_block ${ICEDEM_PYTHON})
+set_tests_properties(regression_confined_block PROPERTIES LABELS regression PROCESSORS 2
                      ENVIRONMENT OMP_NUM_THREADS=1)
 
 # An error on one rank ends every rank; bad input is one line on every rank count.

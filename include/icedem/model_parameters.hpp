@@ -38,7 +38,10 @@ struct ModelParameters {
   double dt_eq4 = 0;         ///< eq. 4 value [s]
   double dt_stable = 0;      ///< largest allowed step: safety x the damped critical step [s]
   double dt_gershgorin = 0;  ///< undamped Gershgorin bound, reported [s]
-  DampedStabilityBound stability{};  ///< the damped bound and its parts (physics.md §2)
+  DampedStabilityBound stability{};  ///< the lattice's damped bound and its parts (physics.md §2)
+  double dt_pile_contact = 0;        ///< one element on the pile contact [s]
+  double dt_boundary = 0;            ///< one element on a boundary spring [s]
+  double dt_critical = 0;            ///< the smallest of the three [s]
   int layers = 0;                    ///< HCP layers of the sheet
   double lattice_thickness = 0;      ///< layers x layer spacing D sqrt(2/3) [m]
   double stack_thickness = 0;        ///< (layers - 1) D sqrt(2/3) + D, top to bottom [m]

@@ -348,7 +348,7 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
         m.dt_stable, static_cast<long long>(m.steps), c.time.end_time, m.pile_natural_frequency_hz,
         m.pile_fixed ? "true" : "false", mem,
         c.bond.model == FailureModel::Hybrid ? "hybrid" : "mohr_coulomb", warn.c_str(),
-        m.stability.dt_critical, m.stability.dt_undamped, m.dt_gershgorin, c.time.stability_safety,
+        m.dt_critical, m.stability.dt_undamped, m.dt_gershgorin, c.time.stability_safety,
         m.stability.omega_max, m.stability.zeta_top, m.damping_ratio, m.bond_damping_ratio,
         m.lattice_thickness, m.mass_thickness, m.stack_thickness);
   } else {
@@ -363,12 +363,14 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
     std::printf(
         "time step            %.4g s; largest allowed %.4g s = %g x the damped critical %.4g s "
         "(physics.md 2)\n",
-        m.dt, m.dt_stable, c.time.stability_safety, m.stability.dt_critical);
+        m.dt, m.dt_stable, c.time.stability_safety, m.dt_critical);
     std::printf(
         "  its parts          top lattice mode %.4g rad/s, damping ratio %.3f: undamped 2/omega "
-        "%.4g s, one-mode damped %.4g s; Gershgorin %.4g s, eq. 4 %.4g s (reference)\n",
+        "%.4g s, one-mode damped %.4g s, lattice (Bloch) %.4g s; an element on the pile contact "
+        "%.4g s, on a boundary spring %.4g s; Gershgorin %.4g s, eq. 4 %.4g s (reference)\n",
         m.stability.omega_max, m.stability.zeta_top, m.stability.dt_undamped,
-        m.stability.dt_one_mode, m.dt_gershgorin, m.dt_eq4);
+        m.stability.dt_one_mode, m.stability.dt_critical, m.dt_pile_contact, m.dt_boundary,
+        m.dt_gershgorin, m.dt_eq4);
     std::printf(
         "damping              contacts zeta_n %.3f (restitution %g as measured), bonds zeta "
         "%.3f (bond.damping_ratio)\n",

@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
+#include "icedem/config.hpp"
+#include "icedem/model_parameters.hpp"
 #include "icedem/physics/bond_state.hpp"
 #include "icedem/physics/hybrid_fracture_failure.hpp"
 #include "icedem/physics/mohr_coulomb_failure.hpp"
@@ -288,6 +292,80 @@ TEST(HybridFracture, WorkOfSeparationPureShearIsGIIcA) {
   EXPECT_EQ(p.state.gc, kGIIc);  // beta = 1
   EXPECT_NEAR(p.work, kGIIc * law.area, 1e-2 * kGIIc * law.area);
   EXPECT_NEAR(p.peak, kCohesion * law.area, law.ksb * law.area * df / 200.0);
+}
+
+// Proportional mixed-mode paths: the normal and the shear opening grow in a
+// fixed ratio, tan(theta) = us / un. The work of the damaged forces over the
+// imposed displacement must be Gc(beta) A with beta the energy ratio
+// ks_b us^2 / (kn_b un^2 + ks_b us^2) (physics.md 5.2). Step error as for the
+// pure modes: 400 steps to the final opening, ~1e-5 relative. The paper's
+// hypot(sigma, tau) traction dissipated 0.99 Gc at 10 deg, 0.77 Gc at 45 deg
+// and 0.64 Gc at 80 deg for ks_b = 0.1 kn_b (issue 14).
+TEST(HybridFracture, MixedModeWorkOfSeparationIsGcAAtEveryModeAngle) {
+  const BondLaw law = bohaiLaw();
+  const HybridFractureFailure h = hybrid();
+  const double dt = 1.0e-5;
+  for (double deg : {0.0, 10.0, 45.0, 80.0, 90.0}) {
+    const double th = deg * M_PI / 180.0, c = std::cos(th), sn = std::sin(th);
+    // Initiation on the ellipse (eq. 14), then df = 2 Gc / t0 with t0 = k_eq d0.
+    const double d0 = 1.0 / std::hypot(law.knb * c / kSigmaT, law.ksb * sn / kCohesion);
+    const double keq = law.knb * c * c + law.ksb * sn * sn;
+    const double beta = law.ksb * sn * sn / keq;
+    const double gc = h.mixedModeEnergy(beta, 0.0);
+    const double df = 2.0 * gc / (keq * d0);
+    ASSERT_GT(df, 1.5 * d0) << deg;
+    const double du = df / 400.0;
+    BondState st{};
+    double work = 0.0, fn_prev = 0.0, fs_prev = 0.0;
+    int code = kFailNone, steps = 0;
+    for (int i = 1; i <= 2000 && code == kFailNone; ++i) {
+      const BondLoad L =
+          parallelBond(law, kN, law.length + i * du * c, (du * sn / dt) * kT, {0, 0, 0}, st, dt);
+      code = h.update(st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s);
+      const double keep = code != kFailNone ? 0.0 : 1.0 - st.damage;
+      const double fn = keep * L.fn, fs = keep * norm(L.fs_a);
+      work += 0.5 * (fn_prev + fn) * du * c + 0.5 * (fs_prev + fs) * du * sn;
+      fn_prev = fn;
+      fs_prev = fs;
+      steps = i;
+    }
+    ASSERT_NE(code, kFailNone) << deg << " deg: no failure in " << steps << " steps";
+    EXPECT_NEAR(work, gc * law.area, 1e-2 * gc * law.area) << deg << " deg";
+    EXPECT_NEAR(st.gc, gc, 2e-2 * gc) << deg << " deg";  // initiation one step past the ellipse
+    EXPECT_EQ(code & (kFailTension | kFailShear), beta < 0.5 ? kFailTension : kFailShear) << deg;
+    EXPECT_EQ(code & kFailInstant, 0) << deg << " deg: it softened for many steps";
+  }
+}
+
+// The hybrid law must soften at every initiation state the crushing zone can
+// produce (physics.md 5.2): before, delta_f = 2 Gc / t0 fell to delta_0
+// above ~1.83 MPa (Bohai) / 3.70 MPa (wind turbine) of compression, and a
+// bond failed at once. Checked on the shipped inputs' laws, for 0-5 MPa of
+// confinement and every mode angle on the initiation ellipse, with the floor
+// switched off: the confinement-aware energy alone keeps delta_f >= 1.5
+// delta_0 (the defaults choose 3 delta_0 in the pure modes).
+TEST(HybridFracture, NoSnapBackUnderConfinementAtTheShippedStrengths) {
+  for (const char* name : {"bohai_hybrid", "wind_turbine"}) {
+    const Config cfg = loadConfig(std::string(ICEDEM_SOURCE_DIR) + "/inputs/" + name + ".toml");
+    HybridFractureFailure h = deriveModel(cfg).hybrid;
+    h.min_softening = 1.0 + 1e-12;  // the floor off: the energy itself must do it
+    double worst = 1e300;
+    for (double sc = 0.0; sc <= 5.0e6; sc += 0.25e6) {
+      const double ts = h.shearStrength(sc);
+      for (int k = 0; k <= 90; ++k) {
+        const double psi = k * M_PI / 180.0, up = 1.0 + 1e-9;
+        const double sigma = up * h.tensile_strength * std::cos(psi), tau = up * ts * std::sin(psi);
+        BondState st{};
+        ASSERT_EQ(h.update(st, sigma, tau, sc, sigma / h.knb, tau / h.ksb), kFailNone)
+            << name << " sigma_c " << sc << " psi " << k;
+        ASSERT_GT(st.d0, 0.0);
+        worst = std::min(worst, 2.0 * st.gc / st.t0 / st.d0);
+      }
+    }
+    EXPECT_GE(worst, 1.5) << name;
+    std::printf("[ hybrid   ] %s: smallest delta_f / delta_0 over 0-5 MPa, all modes: %.3f\n", name,
+                worst);
+  }
 }
 
 TEST(HybridFracture, SecantUnloadingDamageNeverHeals) {

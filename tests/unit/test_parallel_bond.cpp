@@ -200,4 +200,30 @@ TEST(ParallelBond, BondForcesScaleWithDamageAndConserveAngularMomentum) {
 }
 
 }  // namespace
+TEST(ParallelBond, StoredShearAndBendingTurnWithThePairsMeanSpin) {
+  // Both elements spin about the bond axis at w (no relative motion at the
+  // disc: the shear and bending increments are zero). The material the bond
+  // joins turns by w t, so the stored vectors must turn with it, in the
+  // sense of the spin (physics.md 4); by projection alone they would stay
+  // fixed in space and the loads would point the wrong way.
+  const BondLaw law = makeBondLaw(0.0224, 1.72e7, 1.72e6, 0.0, 0.0, 0.0448);
+  BondState s{};
+  s.us = {1e-6, 0.0, 0.0};
+  s.ts = {0.0, 2e-4, 0.0};
+  const double w = 50.0, dt = 1e-5;
+  const int steps = 1000;  // w t = 0.5 rad
+  const Vec3 z{0.0, 0.0, 1.0};
+  for (int i = 0; i < steps; ++i) parallelBond(law, z, law.length, {0, 0, 0}, {0, 0, 0}, s, dt, w);
+  // Cayley form: the angle per step is 2 atan(w dt / 2), i.e. w dt (1 - (w
+  // dt)^2 / 12): 0.5 rad within 2e-8; the lengths are kept to round-off.
+  const double phi = steps * 2.0 * std::atan(0.5 * w * dt);
+  EXPECT_NEAR(phi, 0.5, 2e-8);  // 1000 x (w dt)^3 / 12 = 1.04e-8
+  EXPECT_NEAR(s.us.x, 1e-6 * std::cos(phi), 1e-18);
+  EXPECT_NEAR(s.us.y, 1e-6 * std::sin(phi), 1e-18);
+  EXPECT_NEAR(s.ts.x, -2e-4 * std::sin(phi), 1e-16);
+  EXPECT_NEAR(s.ts.y, 2e-4 * std::cos(phi), 1e-16);
+  EXPECT_NEAR(norm(s.us), 1e-6, 1e-18);  // round-off of 1000 turns, ~1e-13 relative
+  EXPECT_EQ(s.us.z, 0.0);
+}
+
 }  // namespace icedem

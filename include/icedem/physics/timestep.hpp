@@ -47,4 +47,18 @@ ICEDEM_HD ICEDEM_INLINE double stableTimeStep(double mass, double kn, double ks,
   return 2.0 / sqrt(row);
 }
 
+/// Largest stable step of the code's velocity Verlet (damping on the
+/// half-step velocity) for one mode of frequency omega [rad/s] and damping
+/// ratio zeta: omega dt <= 2 (sqrt(1 + zeta^2) - zeta) (damped_stability.hpp).
+ICEDEM_HD ICEDEM_INLINE double dampedModeTimeStep(double omega, double zeta) {
+  return (2.0 / omega) * (sqrt(1.0 + zeta * zeta) - zeta);
+}
+
+/// The same for one element on a spring k [N/m] and dashpot c [N s/m] to an
+/// immobile body (the pile contact, a boundary row's spring).
+ICEDEM_HD ICEDEM_INLINE double groundedTimeStep(double mass, double k, double c) {
+  const double omega = sqrt(k / mass);
+  return dampedModeTimeStep(omega, c / (2.0 * sqrt(mass * k)));
+}
+
 }  // namespace icedem
