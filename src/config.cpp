@@ -254,7 +254,8 @@ const KeyDesc kKeys[] = {
    "CUDA-aware MPI); false: stage them through pinned host memory",
    "staging works with any MPI", ICEDEM_FIELD(run.cuda_aware_mpi)},
   {"run", "max_speed_factor", Kind::Real, Rule::Positive, "a ratio", "",
-   "guard: the run stops (exit 1) when an element moves faster than this times ice.speed, or "
+   "guard: the run stops (exit 1) when an element moves faster than this times ice.speed (at "
+   "least 0.01 m/s), or "
    "any state is not finite (a numerical instability)",
    "an instability grows without bound; debris is far slower: physics.md 2",
    ICEDEM_FIELD(run.max_speed_factor)},

@@ -433,7 +433,11 @@ void Simulation::step() {
 }
 
 void Simulation::checkGuard() {
-  const double limit = m_config.run.max_speed_factor * m_config.ice.speed;
+  // Relative to the drift speed, which sets the speeds of crushing; not
+  // below 1 cm/s of it, so a sheet at rest (a test) may settle.
+  constexpr double kMinReferenceSpeed = 0.01;
+  const double limit =
+      m_config.run.max_speed_factor * std::max(m_config.ice.speed, kMinReferenceSpeed);
   const double worst2 = m_comm.maxAll(m_system->maxSpeedSq());
   if (worst2 <= limit * limit) return;
   // Rare: find the element on the rank that holds it, for the message.
@@ -453,7 +457,7 @@ void Simulation::checkGuard() {
   os << "step " << m_step << " (t = " << time() << " s): element " << gid;
   if (std::isfinite(worst2))
     os << " moves at " << std::sqrt(worst2)
-       << " m/s, above run.max_speed_factor x ice.speed = " << limit << " m/s";
+       << " m/s, above run.max_speed_factor x ice.speed (at least 0.01 m/s) = " << limit << " m/s";
   else
     os << " has a non-finite velocity";
   os << ": the integration is unstable. Reduce time.dt or time.stability_safety (icedem info "

@@ -330,7 +330,7 @@ ps=$(cat "$work/ps_bohai_best" 2>/dev/null || echo 0)
 # and the crushing zone slow it down: take 60 %), 0.12 to 10 s.
 crush_s="${GPU_CHECK_CRUSH_S:-130}"
 tend=$(env -u LD_LIBRARY_PATH python3 -c "
-ps=float('$ps' or 0); dt=1.292e-5; n=594000
+ps=float('$ps' or 0); dt=9.35e-6; n=594000
 t = 0.6*0.8*$crush_s*ps/n*dt if ps > 0 else 0.12
 print('%.3f' % max(0.12, min(10.0, t)))" 2>/dev/null || echo 0.12)
 [ -n "${GPU_CHECK_CRUSH_END:-}" ] && tend="$GPU_CHECK_CRUSH_END"

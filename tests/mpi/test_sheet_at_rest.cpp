@@ -52,9 +52,10 @@ TEST(SheetAtRest, FloatsWithoutDriftOrFailure) {
 TEST(SheetUnderLoad, NoSpuriousFailuresAtTheDefaultStep) {
   // A 5-layer Bohai sheet (6 m x 3 m) pushed by its boundary rows with a
   // short ramp (0.05 s), no pile contact: at eq. 4's step (1.69e-5 s) the
-  // lattice blows up within 300 steps (2,052 bonds broken, velocities of
-  // 1.6 m/s); at the default step (the stability bound, 1.29e-5 s) nothing
-  // breaks and the sheet moves with the boundary, V(t) = 0.024 m/s at 6 ms.
+  // lattice blew up within 300 steps (2,052 bonds broken, velocities of
+  // 1.6 m/s; docs/validation.md); at the default step (the damped bound,
+  // 9.35e-6 s) nothing breaks and the sheet moves with the boundary, V(t) =
+  // 0.024 m/s at 6 ms.
   const Communicator comm = Communicator::world();
   Config c = loadConfig(ICEDEM_SOURCE_DIR "/inputs/bohai_hybrid.toml");
   c.ice.length = 6.0;

@@ -50,7 +50,7 @@ set -e
 lines=$(grep -c "icedem: error:" "$out/guard.err" || true)
 [ "$code" = 1 ] || { cat "$out/guard.err"; echo "FAILED: guard exit code $code, expected 1"; exit 1; }
 [ "$lines" = 1 ] || { cat "$out/guard.err"; echo "FAILED: $lines error lines, expected 1"; exit 1; }
-grep -q "moves at .* m/s, above run.max_speed_factor x ice.speed = 0.1 m/s" "$out/guard.err" ||
+grep -q "moves at .* m/s, above run.max_speed_factor x ice.speed (at least 0.01 m/s) = 0.1 m/s" "$out/guard.err" ||
   { cat "$out/guard.err"; echo "FAILED: the guard's message"; exit 1; }
 if grep -qi "segmentation\|signal 11\|MPI_ABORT\|bad_alloc" "$out/guard.err"; then
   cat "$out/guard.err"; echo "FAILED: not a clean stop"; exit 1

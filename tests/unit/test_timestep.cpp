@@ -50,9 +50,9 @@ TEST(TimeStep, StabilityBoundWithRotationIsBelowEq4ForBohai) {
   // ((2/sqrt(0.4) + 5) 2 Ks + 5 (Kn/4 + Ks/2)) / m is smaller.
   const double trans = 4.0 * kKn + (2.0 + 2.0 / std::sqrt(0.4)) * 2.0 * kKs;
   EXPECT_NEAR(stable, 2.0 / std::sqrt(12.0 * trans / m), 1e-12 * stable);
-  // eq. 4 with gamma = 0.1 lies above it (ratio 0.764): the default step is
-  // the bound. A bending stiffness of the wrong power of Rb, or a missing
-  // rotational coupling, moves this ratio.
+  // eq. 4 with gamma = 0.1 lies above it (ratio 0.764); both are reported
+  // beside the damped bound that sets the step. A bending stiffness of the
+  // wrong power of Rb, or a missing rotational coupling, moves this ratio.
   const double dt = rayleighTimeStep(0.1, kR, kNu, kRho, modulusFromStiffness(kKn, kR));
   EXPECT_LT(stable, dt);
   EXPECT_NEAR(stable / dt, 0.764, 0.005);

@@ -30,9 +30,10 @@ ICEDEM_HD ICEDEM_INLINE double modulusFromStiffness(double kn, double r) {
 /// row sums are
 ///   translation: (2 kN + (2 + 2/sqrt(0.4)) kS) / m
 ///   rotation:    ((2/sqrt(0.4) + 2 * 2.5) kS + 5 (kB + kT) / r^2) / m.
-/// The bound is conservative (directions all aligned); on the Bohai lattice
-/// it gives 1.29e-5 s, and a run at eq. 4's 1.69e-5 s blows up under load
-/// while 1.3e-5 s does not (docs/validation.md).
+/// The bound is conservative for the undamped lattice (directions all
+/// aligned: 1.29e-5 s on the Bohai lattice where its top mode allows
+/// 2.43e-5 s) but blind to the dashpots, which lower the limit below it
+/// (damped_stability.hpp); it is reported, not used (physics.md §2).
 /// \param mass sphere mass [kg]; kn, ks contact stiffnesses [N/m];
 /// \param lambda bond radius multiplier (Rb = lambda r).
 ICEDEM_HD ICEDEM_INLINE double stableTimeStep(double mass, double kn, double ks,

@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# The physics runs behind docs/validation.md, batched for one call on the
+# GPU machine (or run here on the CPU backend with VALIDATION_BACKEND=cpu).
+#
+#   bash tools/gpu-check.sh prepare                       # here: the bundle
+#   VALIDATION_RUNS="strip_hybrid,strip_mc,wt_020" bash tools/validation-runs.sh   # there
+#
+# Each run writes OUT/NAME.h5 (its history, 200 Hz or 1 kHz, a few MB at
+# most) and a line in OUT/runs.txt: command, wall time, steps/s, the
+# progress line's last state, the exit code. Histories are copied out even
+# when a run stops early (the guard, a time limit). The runs:
+#   strip_hybrid  the 3 m Bohai strip (22,260 elements, 1.0 m leg 2 mm away,
+#                 0.05 s ramp) to 1.6 s, hybrid  (docs/validation.md, issue 14)
+#   strip_mc      the same strip, Mohr-Coulomb
+#   wt_020        wind turbine, 0.2 m/s, 20 s of ice, L = 15 m (V t + 2 Dp = 15 m)
+#   wt_004        wind turbine, 0.04 m/s, 40 s of ice, L = 13 m; checkpoints
+#                 every 4 wall minutes and stops with a checkpoint at the
+#                 call's limit (SIGUSR1 to icedem itself, not to mpirun);
+#   NAME_more     continues NAME from its checkpoint on the same machine (run
+#                 first, before the new runs of the list)
+#   bohai_hybrid, bohai_mc  the full Bohai sheet to VALIDATION_BOHAI_END s
+# VALIDATION_LIMIT (seconds, default 560) bounds the whole batch; each run
+# gets what is left.
+set -uo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$here"
+OUT="${OUT:-/tmp/validation-out}"
+work="${VALIDATION_WORK:-/tmp/validation-work}"
+mkdir -p "$OUT" "$work"
+backend="${VALIDATION_BACKEND:-cuda}"
+limit_all="${VALIDATION_LIMIT:-560}"
+start=$(date +%s)
+log="$OUT/runs.txt"
+left() { echo $(( limit_all - ( $(date +%s) - start ) )); }
+
+if [ "$backend" = cuda ] && [ -f .devbundle/bundle.tgz ]; then
+  mkdir -p /tmp/mpib
+  [ -f /tmp/mpib/bundle/env.sh ] || tar xzf .devbundle/bundle.tgz -C /tmp/mpib
+  # shellcheck disable=SC1091
+  . /tmp/mpib/bundle/env.sh
+  icedem=icedem
+else
+  icedem="${ICEDEM:-$here/build/icedem}"
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
+export OMP_NUM_THREADS="${OMP_NUM_THREADS:-$(nproc)}"
+strip=(--set ice.width=3.0 --set ice.length=2.6 --set pile.gap=0.002 --set ice.ramp_time=0.05
+       --set output.history_interval=0.001 --set output.snapshot_interval=0)
+
+# one NAME CASE [args...]: runs icedem on one rank in the background so a
+# time limit can send SIGUSR1 to icedem itself (checkpoint, exit 3).
+one() {
+  local name="$1" case_file="$2"; shift 2
+  local budget; budget=$(left)
+  if [ "$budget" -lt 30 ]; then echo "$name: skipped (batch time spent)" | tee -a "$log"; return; fi
+  local t0; t0=$(date +%s)
+  echo "=== $name: $icedem run $case_file $* (limit ${budget} s)" | tee -a "$log"
+  mpirun -np 1 "$icedem" run "$case_file" --out "$work/$name" --overwrite \
+    --set run.backend="$backend" "$@" > "$work/$name.log" 2>&1 &
+  local pid=$!
+  local waited=0
+  while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt "$budget" ]; do sleep 2; waited=$((waited + 2)); done
+  if kill -0 "$pid" 2>/dev/null; then
+    pkill -USR1 -f "^([^ ]*/)?icedem run" || true
+    for _ in $(seq 1 60); do kill -0 "$pid" 2>/dev/null || break; sleep 1; done
+  fi
+  wait "$pid"; local rc=$?
+  cp "$work/$name/history.h5" "$OUT/$name.h5" 2>/dev/null || true
+  echo "$name: exit $rc, wall $(( $(date +%s) - t0 )) s; $(grep -E '^t = ' "$work/$name.log" | tail -n 1)" | tee -a "$log"
+  grep -E "error|warning|wall time" "$work/$name.log" | tail -n 3 | tee -a "$log"
+}
+
+more() {  # continue NAME from its checkpoint
+  local name="$1"
+  local t0; t0=$(date +%s)
+  local budget; budget=$(left)
+  echo "=== ${name}_more: restart $work/$name (limit ${budget} s)" | tee -a "$log"
+  mpirun -np 1 "$icedem" restart "$work/$name" > "$work/${name}_more.log" 2>&1 &
+  local pid=$! waited=0
+  while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt "$budget" ]; do sleep 2; waited=$((waited + 2)); done
+  if kill -0 "$pid" 2>/dev/null; then
+    pkill -USR1 -f "^([^ ]*/)?icedem restart" || true
+    for _ in $(seq 1 60); do kill -0 "$pid" 2>/dev/null || break; sleep 1; done
+  fi
+  wait "$pid"; local rc=$?
+  cp "$work/$name/history.h5" "$OUT/$name.h5" 2>/dev/null || true
+  echo "${name}_more: exit $rc, wall $(( $(date +%s) - t0 )) s; $(grep -E '^t = ' "$work/${name}_more.log" | tail -n 1)" | tee -a "$log"
+}
+
+runs=",${VALIDATION_RUNS:-strip_hybrid,strip_mc},"
+want() { [[ "$runs" == *",$1,"* ]]; }
+# NAME_more in VALIDATION_RUNS continues NAME from its checkpoint (an earlier
+# call on the same warm machine), in the order given.
+for r in ${VALIDATION_RUNS//,/ }; do
+  [[ "$r" == *_more ]] && more "${r%_more}"
+done
+want strip_hybrid && one strip_hybrid inputs/bohai_hybrid.toml "${strip[@]}" --end-time 1.6
+want strip_mc && one strip_mc inputs/bohai_mohr_coulomb.toml "${strip[@]}" --end-time 1.6
+want wt_020 && one wt_020 inputs/wind_turbine.toml --set ice.speed=0.2 --set ice.length=15 \
+  --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time 20
+want wt_004 && one wt_004 inputs/wind_turbine.toml --set ice.speed=0.04 --set ice.length=13 \
+  --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time 40
+bend="${VALIDATION_BOHAI_END:-1.0}"
+want bohai_hybrid && one bohai_hybrid inputs/bohai_hybrid.toml --set pile.gap=0.002 \
+  --set ice.ramp_time=0.05 --set output.history_interval=0.001 --set output.snapshot_interval=0 \
+  --set output.checkpoint_minutes=0 --end-time "$bend"
+want bohai_mc && one bohai_mc inputs/bohai_mohr_coulomb.toml --set pile.gap=0.002 \
+  --set ice.ramp_time=0.05 --set output.history_interval=0.001 --set output.snapshot_interval=0 \
+  --set output.checkpoint_minutes=0 --end-time "$bend"
+echo "batch: $(( $(date +%s) - start )) s" | tee -a "$log"
