@@ -97,16 +97,17 @@ def _poisson(rng, rate):
 
 
 def intermittent_crushing(path, period=4.0, f_n=1.0, speed=0.04, loading=0.85,
-                          duration=60.0, seed=1, **attrs):
+                          duration=60.0, seed=1, contact=CONTACT, **attrs):
     """Saw-tooth load of `period` (well below f_n in frequency): for the
     first `loading` share of each cycle the pile moves with the ice
     (pile_vx = V plus 1 % noise, so relative velocity ~ 0) and the load grows
     with the displacement; then the ice fails, the load drops and the pile
-    springs back. Failures burst during the drop (paper, Fig. 15)."""
+    springs back. Failures burst during the drop (paper, Fig. 15). The first
+    cycle starts at `contact`."""
     rng = np.random.default_rng(seed)
     t = _time(duration)
     k = stiffness(f_n)
-    s = np.mod(t - CONTACT, period) / period
+    s = np.mod(t - contact, period) / period
     rise = speed * loading * period                         # displacement gained per cycle
     load_phase = s < loading
     x = np.where(load_phase, speed * s * period, rise * (1.0 - (s - loading) / (1.0 - loading)))
@@ -114,7 +115,7 @@ def intermittent_crushing(path, period=4.0, f_n=1.0, speed=0.04, loading=0.85,
                   -rise / ((1.0 - loading) * period))
     force = 1.0e5 + k * x + 5.0e3 * rng.standard_normal(t.size)
     failures = _poisson(rng, np.where(load_phase, 20.0, 400.0))
-    before = t < CONTACT
+    before = t < contact
     for arr in (x, vx, force, failures):
         arr[before] = 0
     contacts = np.where(before, 0, 50)
@@ -194,3 +195,57 @@ def fixed_pile(path, speed=0.2, duration=30.0, seed=4, **attrs):
             "pile_diameter": 1.0, "case_name": "bohai", "failure_model": "mohr_coulomb"}
     root.update(attrs)
     return write_history(path, t, force, zero, zero, _ramp(t, speed), failures, contacts, root)
+
+
+def untouched_pile(path, f_n=0.282, speed=0.2, duration=20.0, seed=5, touch=None, **attrs):
+    """The ice never reaches the pile: no contact, no load, the pile at rest
+    (its displacement and velocity are exactly 0, as icedem writes them).
+    touch=(t0, t1): one contact of that interval with a small load, the
+    pile "barely touched"."""
+    rng = np.random.default_rng(seed)
+    t = _time(duration)
+    force = np.zeros(t.size)
+    contacts = np.zeros(t.size, dtype=np.int64)
+    failures = np.zeros(t.size, dtype=np.int64)
+    if touch is not None:
+        during = (t >= touch[0]) & (t < touch[1])
+        contacts[during] = 2
+        force[during] = 2.0e3 * (1.0 + 0.1 * rng.standard_normal(during.sum()))
+        failures[during] = rng.poisson(1.0, during.sum())
+    zero = np.zeros(t.size)
+    root = {"ice_speed": speed, "pile_natural_frequency_hz": f_n, "pile_stiffness": stiffness(f_n),
+            "case_name": "untouched"}
+    root.update(attrs)
+    return write_history(path, t, force, zero, zero, _ramp(t, speed), failures, contacts, root)
+
+
+def intermittent_impacts(path, f_n=10.0, speed=0.5, duration=1.0, interval=0.08, contact_time=0.02,
+                         peak=2.0e4, damping=0.05, dt=0.001, seed=6, **attrs):
+    """A train of separate impacts, as in the demo case: every `interval`
+    (+- 20 % jitter) the ice strikes the pile for `contact_time` with a
+    half-sine load of `peak`; between the impacts the pile is free (no
+    contact, no load) and rings at f_n. The pile's response by lsim; failures
+    during the impacts. Sampled at `dt` (the demo writes 1 kHz)."""
+    rng = np.random.default_rng(seed)
+    n = int(round(duration / dt)) + 1
+    t = np.arange(n) * dt
+    k = stiffness(f_n)
+    c = 2.0 * damping * np.sqrt(k * MASS)
+    force = np.zeros(n)
+    contacts = np.zeros(n, dtype=np.int64)
+    start = 0.1
+    while start < duration:
+        during = (t >= start) & (t < start + contact_time)
+        phase = (t[during] - start) / contact_time
+        force[during] = peak * (0.6 + 0.4 * rng.random()) * np.sin(np.pi * phase)
+        contacts[during] = rng.integers(1, 6, during.sum())
+        start += interval * (0.8 + 0.4 * rng.random())
+    system = signal.StateSpace([[0.0, 1.0], [-k / MASS, -c / MASS]], [[0.0], [1.0 / MASS]],
+                               np.eye(2), [[0.0], [0.0]])
+    _, _, state = signal.lsim(system, force, t)
+    failures = rng.poisson(np.where(contacts > 0, 3.0, 0.0))
+    root = {"ice_speed": speed, "pile_natural_frequency_hz": f_n, "pile_stiffness": k,
+            "pile_damping_ratio": damping, "sample_interval": dt, "case_name": "impacts"}
+    root.update(attrs)
+    ramp = speed * np.clip(t / 0.05, 0.0, 1.0)
+    return write_history(path, t, force, state[:, 0], state[:, 1], ramp, failures, contacts, root)

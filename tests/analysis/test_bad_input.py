@@ -72,22 +72,34 @@ class BadInput(unittest.TestCase):
             f["history/time"][...] = np.where(np.arange(t.size) >= 1000, t + syn.DT, t)
         self.assertBadInput(run_tool(path), "non-uniform sampling")
 
-    def test_record_too_short_for_steady_stage(self):
-        # contact at 1 s + 3 natural periods of settling: a 3 s record has none
-        path = syn.intermittent_crushing(f"{self.tmp}/short.h5", duration=3.0)
-        self.assertBadInput(run_tool(path), "too short", "steady stage", "601 samples")
+    def test_record_too_short_for_a_vibration_regime(self):
+        # contact at 1 s + 3 natural periods of settling leaves nothing of a 2.5 s record;
+        # the fallback window from the first contact holds 1.5 periods of the 1 Hz pile,
+        # fewer than the 2 any vibration regime needs: refused, naming the length needed
+        path = syn.intermittent_crushing(f"{self.tmp}/short.h5", duration=2.5)
+        self.assertBadInput(run_tool(path), "too short for a vibration regime", "1.5 natural periods",
+                            "at least 2 (2 s)")
 
     def test_record_too_short_for_spectrum(self):
-        # 0.1 s = 21 samples: Welch segments of 4 samples, 144 samples needed
-        path = syn.intermittent_crushing(f"{self.tmp}/ok.h5", duration=20.0)
+        # a fixed pile (no natural period), 0.1 s = 21 samples: one Welch segment of 21
+        # samples, fewer than the 32 a spectrum needs
+        path = syn.fixed_pile(f"{self.tmp}/ok.h5", duration=20.0)
         self.assertBadInput(run_tool(path, "--from", "10", "--to", "10.1"),
-                            "too short for the spectrum", "21 samples", "144 samples")
+                            "too short for the spectrum", "21 samples", "32 samples")
 
-    def test_window_too_short_for_natural_period(self):
-        # 6 s window: Welch segments of 1.33 s cannot hold 2 periods of 1 Hz
-        path = syn.intermittent_crushing(f"{self.tmp}/ok6.h5", duration=20.0)
-        self.assertBadInput(run_tool(path, "--from", "10", "--to", "16"),
-                            "too short for the vibration analysis", "1201 samples")
+    def test_short_records_are_analysed_not_refused(self):
+        # 6 s of lock-in at f_n = 0.7 Hz (4.2 periods): pwelch's 8 segments would hold
+        # 1.3 periods each; the tool takes 3 segments of 2.1 periods instead, says so and
+        # gives a verdict (exit 0). With --segments 8 forced, the verdict stands but is
+        # marked as resting on segments too short to resolve the displacement peak.
+        path = syn.frequency_lock_in(f"{self.tmp}/fli6.h5", duration=20.0)
+        proc = run_tool(path, "--from", "10", "--to", "16")
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assertIn("Welch segments adapted to the record: K = 3", proc.stdout)
+        self.assertIn("confidence", proc.stdout)
+        forced = run_tool(path, "--from", "10", "--to", "16", "--segments", "8", "--json")
+        self.assertEqual(forced.returncode, 0, forced.stderr)
+        self.assertIn("not resolved", forced.stdout)
 
     def test_usage_error_is_one_line(self):
         self.assertBadInput(run_tool("run.h5", "--no-such-option"), "unrecognized arguments")

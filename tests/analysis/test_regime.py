@@ -8,7 +8,7 @@ import unittest
 import numpy as np
 
 import synthetic_history as syn
-from icedem_analysis import regime
+from icedem_analysis import contact, cycles, regime
 from icedem_analysis.analysis import analyze
 
 
@@ -153,33 +153,99 @@ class FixedPile(_Files):
         self.assertAlmostEqual(self.result["window"]["t_start"], syn.CONTACT, delta=syn.DT)
 
 
+def saw_tooth_cycles(count=5, period=2.0, shape=5.0, failure_ratio=10.0):
+    """Hand-made cycle evidence: `count` drops `period` apart, rising `shape`
+    times as long as they drop, failures `failure_ratio` times denser in the drops."""
+    c = cycles.Cycles(swing=1.0)
+    c.cycles = [cycles.Cycle(peak=i, trough_before=i, trough_after=i, rise_s=shape, drop_s=1.0,
+                             rise_partial=False, drop_span=(i, i), rise_span=(i, i))
+                for i in range(count)]
+    c.peak_times = [i * period for i in range(count)]
+    c.period = period if count >= 2 else None
+    c.period_cv = 0.0 if count >= 3 else None
+    c.longest_rise = period * shape / (shape + 1.0)
+    c.shape_ratio = shape
+    c.failure_ratio = failure_ratio
+    c.moving_in_rises = 0.9
+    return c
+
+
 class RuleOrder(unittest.TestCase):
     """The rules of docs/analysis.md section 5 on hand-made evidence."""
 
     def evidence(self, **kw):
         base = dict(fixed=False, natural_frequency=1.0, ice_speed=0.1, dominant_frequency=1.0,
-                    bin_width=0.05, load_period=1.0, load_acf=0.9, moving_with_ice=0.3)
+                    bin_width=0.05, load_period=1.0, load_acf=0.9, moving_with_ice=0.3,
+                    cycles=saw_tooth_cycles(period=1.0), window_periods=50.0, segment_periods=10.0,
+                    contact=contact.Contact(share=1.0, episodes=1, mean_episode_s=50.0,
+                                            mean_gap_s=None, longest_gap_s=0.0, touched=True))
         base.update(kw)
         return regime.Evidence(**base)
 
     def test_thresholds(self):
         classify = regime.classify
         self.assertEqual(classify(self.evidence()).regime, regime.FLI)
-        # just under the periodicity threshold: random, whatever else holds
-        self.assertEqual(classify(self.evidence(load_acf=0.49)).regime, regime.CBR)
+        # just under the periodicity threshold, irregular cycles, the pile hardly moving
+        # with the ice: random
+        irregular = saw_tooth_cycles(period=1.0, shape=1.0)
+        irregular.period_cv = 0.5
+        self.assertEqual(classify(self.evidence(load_acf=0.49, cycles=irregular,
+                                                moving_with_ice=0.02)).regime, regime.CBR)
+        # the same load with the pile moving with the ice 30 % of the time is not random
+        # crushing, and not ICR (no saw-tooth): neither rule
+        self.assertEqual(classify(self.evidence(load_acf=0.49, cycles=irregular)).regime,
+                         regime.INDETERMINATE)
         # load at 0.5 f_n with the pile moving with the ice 30 % of the time: ICR
-        self.assertEqual(classify(self.evidence(load_period=2.0, dominant_frequency=0.5)).regime,
-                         regime.ICR)
-        # same, but moving with the ice only 10 %: neither rule
+        slow = saw_tooth_cycles(period=2.0)
         self.assertEqual(classify(self.evidence(load_period=2.0, dominant_frequency=0.5,
+                                                cycles=slow)).regime, regime.ICR)
+        # same, but moving with the ice only 10 %: neither rule
+        self.assertEqual(classify(self.evidence(load_period=2.0, dominant_frequency=0.5, cycles=slow,
                                                 moving_with_ice=0.1)).regime, regime.INDETERMINATE)
+        # the same cycles rising as fast as they drop are no saw-tooth: not ICR
+        self.assertEqual(classify(self.evidence(load_period=2.0, dominant_frequency=0.5,
+                                                cycles=saw_tooth_cycles(period=2.0, shape=1.9))
+                                  ).regime, regime.INDETERMINATE)
         # periodic load at 2 f_n: above the lock-in band, not ICR
-        self.assertEqual(classify(self.evidence(load_period=0.5)).regime, regime.INDETERMINATE)
+        self.assertEqual(classify(self.evidence(load_period=0.5,
+                                                cycles=saw_tooth_cycles(period=0.5))).regime,
+                         regime.INDETERMINATE)
         # lock-in band edge 0.8 f_n is inside (load period 1.25 s), 0.79 is ICR
-        self.assertEqual(classify(self.evidence(load_period=1.25, dominant_frequency=0.8)).regime,
+        self.assertEqual(classify(self.evidence(load_period=1.25, dominant_frequency=0.8,
+                                                cycles=saw_tooth_cycles(period=1.25))).regime,
                          regime.FLI)
-        self.assertEqual(classify(self.evidence(load_period=1 / 0.79, dominant_frequency=0.79)).regime,
+        self.assertEqual(classify(self.evidence(load_period=1 / 0.79, dominant_frequency=0.79,
+                                                cycles=saw_tooth_cycles(period=1 / 0.79))).regime,
                          regime.ICR)
+
+    def test_contact_rules_come_first(self):
+        # the same lock-in evidence with the pile in contact 9.9 % of the time: barely
+        # touched; 10 % .. 49.9 %: separate impacts; 50 %: the crushing rules apply
+        def share(value):
+            return contact.Contact(share=value, episodes=5, mean_episode_s=0.1, mean_gap_s=0.5,
+                                   longest_gap_s=1.0, touched=value > 0)
+        self.assertEqual(regime.classify(self.evidence(contact=share(0.099))).regime,
+                         regime.NO_INTERACTION)
+        self.assertEqual(regime.classify(self.evidence(contact=share(0.10))).regime,
+                         regime.INTERMITTENT_CONTACT)
+        self.assertEqual(regime.classify(self.evidence(contact=share(0.499))).regime,
+                         regime.INTERMITTENT_CONTACT)
+        self.assertEqual(regime.classify(self.evidence(contact=share(0.5))).regime, regime.FLI)
+        # a fixed pile never touched: no interaction, not "fixed"
+        self.assertEqual(regime.classify(self.evidence(fixed=True, contact=share(0.0))).regime,
+                         regime.NO_INTERACTION)
+        self.assertEqual(regime.classify(self.evidence(fixed=True)).regime, regime.NOT_APPLICABLE)
+
+    def test_confidence_falls_with_the_cycle_count(self):
+        # ICR on 3+ regular cycles and clear evidence: high; 2 cycles: medium (one minor
+        # caveat); 1 cycle: low (a major caveat: the period is only bounded from below)
+        def icr(count):
+            v = regime.classify(self.evidence(load_period=None, load_acf=0.0, dominant_frequency=0.3,
+                                              moving_with_ice=0.6,
+                                              cycles=saw_tooth_cycles(count=count, period=3.0)))
+            self.assertEqual(v.regime, regime.ICR)
+            return v.confidence
+        self.assertEqual([icr(5), icr(2), icr(1)], ["high", "medium", "low"])
 
 
 class Aliases(unittest.TestCase):
@@ -188,6 +254,8 @@ class Aliases(unittest.TestCase):
         self.assertEqual(regime.accepted_regimes("ICR"), {regime.ICR})
         self.assertEqual(regime.accepted_regimes("random vibration"), {regime.CBR})
         self.assertEqual(regime.accepted_regimes("self-excited"), {regime.ICR, regime.FLI})
+        self.assertEqual(regime.accepted_regimes("untouched"), {regime.NO_INTERACTION})
+        self.assertEqual(regime.accepted_regimes("impacts"), {regime.INTERMITTENT_CONTACT})
         self.assertEqual(regime.accepted_regimes("nonsense"), set())
 
 

@@ -5,6 +5,8 @@ the plots need."""
 import math
 from dataclasses import dataclass, field
 
+from . import contact as contact_mod
+from . import cycles as cycles_mod
 from . import iso19906, regime, spectra, statistics
 from .errors import InputError
 from .io import read_history
@@ -14,8 +16,9 @@ from .io import read_history
 #: it is the crushing noise of single bond breaks, which would only lower
 #: the autocorrelation peak of a periodic load
 ACF_CUTOFF_NATURAL_FREQUENCIES = 5.0
-#: each Welch segment must hold this many natural periods, or the
-#: displacement peak cannot be told from the leakage of its mean
+#: each Welch segment should hold this many natural periods, or the
+#: displacement peak cannot be told from the leakage of its mean; automatic
+#: segments are made fewer (longer) until they do
 MIN_PERIODS_PER_SEGMENT = 2.0
 
 AMPLITUDE_DEFINITION = "sqrt(2) * std(pile_x - mean(pile_x)) over the analysis window"
@@ -78,18 +81,22 @@ def _analyze(hist, s):
     failures = window.take(hist.data["bond_failures"])
     v_rel = window.take(hist.data["relative_velocity"])
 
-    force_psd = spectra.welch(force, fs, s.welch, "the spectrum of force_x")
-    if not fixed and force_psd.segment_duration * f_n < MIN_PERIODS_PER_SEGMENT:
-        needed = MIN_PERIODS_PER_SEGMENT / f_n
-        raise InputError(f"{path}: record too short for the vibration analysis: the analysis window "
-                         f"is {window.duration:.3g} s ({window.n} samples), its Welch segments "
-                         f"{force_psd.segment_duration:.3g} s; each must hold "
-                         f"{MIN_PERIODS_PER_SEGMENT:g} natural periods ({needed:.3g} s at "
-                         f"f_n = {f_n:.3g} Hz), i.e. a window of at least "
-                         f"{needed * window.n / force_psd.nperseg:.3g} s")
-    disp_psd = None if fixed else spectra.welch(disp, fs, s.welch, "the spectrum of pile_x")
+    touching = contact_mod.contact_evidence(window.take(hist.data["pile_contacts"]), fs)
+    periods = window.duration * f_n if not fixed else None
+    sustained = touching.share >= regime.SUSTAINED_CONTACT_SHARE
+    if not fixed and sustained and periods < statistics.MIN_WINDOW_PERIODS:
+        needed = statistics.MIN_WINDOW_PERIODS / f_n
+        raise InputError(f"{path}: record too short for a vibration regime: the analysis window "
+                         f"{window.t_start:.3f} .. {window.t_end:.3f} s ({window.n} samples) holds "
+                         f"{periods:.3g} natural periods of the pile (f_n = {f_n:.3g} Hz); at least "
+                         f"{statistics.MIN_WINDOW_PERIODS:g} ({needed:.3g} s) are needed")
+    welch_opts, welch_note = spectra.auto_segments(window.n, fs, s.welch, 0.0 if fixed else f_n,
+                                                   MIN_PERIODS_PER_SEGMENT)
+    force_psd = spectra.welch(force, fs, welch_opts, "the spectrum of force_x")
+    disp_psd = None if fixed else spectra.welch(disp, fs, welch_opts, "the spectrum of pile_x")
     dominant_psd = force_psd if fixed else disp_psd
     f_dom = spectra.dominant_frequency(dominant_psd)
+    segment_periods = force_psd.segment_duration * f_n if not fixed else None
 
     loads = statistics.load_statistics(force, fs, s.peak_prominence_std, s.peak_distance_s)
     displacement = statistics.displacement_statistics(disp)
@@ -99,18 +106,26 @@ def _analyze(hist, s):
     cutoff = s.acf_cutoff
     if cutoff is None:
         cutoff = ACF_CUTOFF_NATURAL_FREQUENCIES * f_n if not fixed else 0.0
-    load_acf = spectra.first_acf_peak(spectra.lowpass(force, fs, cutoff), fs)
+    smooth = spectra.lowpass(force, fs, cutoff)
+    load_acf = spectra.first_acf_peak(smooth, fs)
     disp_acf = spectra.first_acf_peak(disp, fs) if not fixed else spectra.AcfPeak(None, 0.0)
+    threshold = s.moving_fraction * a["ice_speed"] if a["ice_speed"] > 0 else None
+    load_cycles = None if fixed else cycles_mod.load_cycles(smooth, failures, v_rel, fs, threshold,
+                                                                window.t_start)
     evidence = regime.Evidence(
         fixed=fixed, natural_frequency=f_n, ice_speed=a["ice_speed"],
         dominant_frequency=f_dom, bin_width=dominant_psd.bin_width,
         load_period=load_acf.period, load_acf=load_acf.height,
         displacement_period=disp_acf.period, displacement_acf=disp_acf.height,
-        moving_with_ice=share,
-        coherence=spectra.coherence_at(force, failures, fs, s.welch, f_dom),
-        coherence_load_frequency=spectra.coherence_at(
-            force, failures, fs, s.welch, 1.0 / load_acf.period if load_acf.period else None),
+        moving_with_ice=share, contact=touching, cycles=load_cycles,
+        window_periods=periods, welch_segments=force_psd.segments,
+        segment_periods=segment_periods, window_note=window.shortened,
     )
+    coherent = force_psd.segments >= regime.COHERENCE_MIN_SEGMENTS
+    if coherent:
+        evidence.coherence = spectra.coherence_at(force, failures, fs, welch_opts, f_dom)
+        evidence.coherence_load_frequency = spectra.coherence_at(
+            force, failures, fs, welch_opts, evidence.load_frequency or evidence.acf_frequency)
     verdict = regime.classify(evidence)
 
     c_r = s.c_r if s.c_r is not None else a.get("ice_compressive_strength")
@@ -137,8 +152,10 @@ def _analyze(hist, s):
         "sample_interval": a["sample_interval"],
         "window": {"t_start": window.t_start, "t_end": window.t_end, "duration": window.duration,
                    "samples": window.n, "automatic": window.automatic, "rule": window.rule,
-                   **window.events},
+                   "natural_periods": periods, "shortened": window.shortened, **window.events},
         "regime": verdict.regime,
+        "regime_confidence": verdict.confidence,
+        "regime_caveats": [text for text, _ in verdict.caveats],
         "regime_iso_term": verdict.iso_term,
         "regime_paper_term": verdict.paper_term,
         "regime_reason": verdict.reason,
@@ -163,7 +180,9 @@ def _analyze(hist, s):
         "bond_failure_rate": rate,
         "psd": {"quantity": "force_x", "units": "N^2/Hz", "nperseg": force_psd.nperseg,
                 "noverlap": force_psd.noverlap, "nfft": force_psd.nfft,
-                "segments": force_psd.segments, "window": s.welch.window,
+                "segments": force_psd.segments, "segments_adapted": welch_note is not None,
+                "segments_note": welch_note, "segment_natural_periods": segment_periods,
+                "window": s.welch.window,
                 "detrend": s.welch.detrend, "bin_width_hz": force_psd.bin_width,
                 "resolution_hz": force_psd.resolution,
                 "peak_frequency_hz": spectra.dominant_frequency(force_psd)},
@@ -175,7 +194,9 @@ def _analyze(hist, s):
             "load_acf_period_s": load_acf.period,
             "load_acf_peak": load_acf.height,
             "load_acf_lowpass_hz": cutoff or None,
+            "load_periodic": evidence.load_periodic,
             "load_frequency_hz": evidence.load_frequency,
+            "load_frequency_source": evidence.load_frequency_source,
             "load_to_natural": (evidence.load_frequency / f_n
                                 if (evidence.load_frequency and f_n > 0) else None),
             "displacement_acf_period_s": disp_acf.period,
@@ -184,6 +205,9 @@ def _analyze(hist, s):
             "moving_with_ice_threshold": s.moving_fraction * a["ice_speed"],
             "coherence_load_failures_at_dominant": evidence.coherence,
             "coherence_load_failures_at_load_frequency": evidence.coherence_load_frequency,
+            "contact": _contact_dict(touching),
+            "cycles": _cycles_dict(load_cycles, f_n),
+            "window_natural_periods": periods,
             "checks": [{"name": n, "value": v, "outcome": o, "rule": r}
                        for n, v, o, r in verdict.checks],
         },
@@ -195,6 +219,31 @@ def _analyze(hist, s):
     result = _clean_tree(result)
     return result, Context(hist=hist, window=window, force_psd=force_psd,
                            displacement_psd=disp_psd, peaks=loads["peak_indices"])
+
+
+def _contact_dict(c):
+    return {"share": c.share, "free_share": c.free_share, "episodes": c.episodes,
+            "mean_episode_s": c.mean_episode_s, "mean_gap_s": c.mean_gap_s,
+            "longest_gap_s": c.longest_gap_s}
+
+
+def _cycles_dict(c, f_n):
+    """Load cycles in SI units; times of the peaks in record time."""
+    if c is None:
+        return None
+    return {
+        "count": c.count, "swing_N": c.swing,
+        "peak_times_s": list(c.peak_times),
+        "period_s": c.period, "period_natural_periods": c.period * f_n if c.period else None,
+        "period_cv": c.period_cv, "longest_rise_s": c.longest_rise,
+        "rise_s": [x.rise_s for x in c.cycles], "drop_s": [x.drop_s for x in c.cycles],
+        "rise_partial": [x.rise_partial for x in c.cycles],
+        "shape_ratio": c.shape_ratio, "shape_from_partial_rises": c.shape_from_partial,
+        "failure_rate_ratio_drops": c.failure_ratio,
+        "failures_in_drops_share": c.failures_in_drops,
+        "drop_time_share": c.drop_time_share,
+        "moving_with_ice_in_rises": c.moving_in_rises,
+    }
 
 
 def _clean_tree(obj):

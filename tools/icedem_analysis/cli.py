@@ -40,7 +40,8 @@ def _common_options():
                    help="settling time added to the automatic start, s "
                         "(default: 3 natural periods, 0 for a fixed pile)")
     s = p.add_argument_group("Welch spectrum (defaults: MATLAB pwelch)")
-    s.add_argument("--segments", type=int, default=8, help="number of segments (default 8)")
+    s.add_argument("--segments", type=int, help="number of segments (default 8, fewer where the "
+                   "record is too short for 8 that each hold 2 natural periods)")
     s.add_argument("--overlap", type=float, default=0.5, help="overlap fraction (default 0.5)")
     s.add_argument("--window", default="hamming",
                    help="window name for scipy.signal.get_window, symmetric (default hamming)")
@@ -163,12 +164,20 @@ def format_text(r):
         f"({p['nperseg'] * r['sample_interval']:.4g} s), overlap {p['noverlap']}, {p['window']}, "
         f"nfft {p['nfft']}, detrend {p['detrend']}; peak {_f(p['peak_frequency_hz'], 1, '.4g', 'Hz')}",
     ]
+    if p.get("segments_note"):
+        lines.append(f"                  {p['segments_note']}")
+    if w.get("shortened"):
+        lines.append(f"window note       {w['shortened']}")
     if r["regime"] == regime.NOT_APPLICABLE:
         lines.append(f"regime            none: {r['regime_note']}")
     else:
         lines.append(f"regime            {r['regime']} (ISO 19906 {r['regime_iso_term']}; paper: "
                      f"{r['regime_paper_term']})")
         lines.append(f"                  {r['regime_reason']}")
+        lines.append(f"confidence        {r['regime_confidence']}"
+                     + ("" if r["regime_caveats"] else ": no caveat"))
+        for caveat in r["regime_caveats"]:
+            lines.append(f"  caveat: {caveat}")
     for c in e["checks"]:
         lines.append(f"  evidence: {c['name']}: {c['value']} -> {c['outcome']} ({c['rule']})")
     return "\n".join(lines)
@@ -182,9 +191,9 @@ def _table(headers, rows):
 
 
 def format_sweep(results):
-    headers = ["V (m/s)", "regime", "peak max (kN)", "peak mean (kN)", "mean (kN)",
+    headers = ["V (m/s)", "regime", "confidence", "peak max (kN)", "peak mean (kN)", "mean (kN)",
                "mean disp (mm)", "amplitude (mm)", "f_dom (Hz)", "failures/s", "file"]
-    rows = [[f"{r['ice_speed']:.4g}", r["regime"], _f(r["peak_load_max"], 1e-3),
+    rows = [[f"{r['ice_speed']:.4g}", r["regime"], r["regime_confidence"], _f(r["peak_load_max"], 1e-3),
              _f(r["peak_load_mean"], 1e-3), _f(r["load_mean"], 1e-3),
              _f(r["mean_displacement"], 1e3), _f(r["amplitude"], 1e3),
              _f(r["dominant_frequency_hz"]), _f(r["bond_failure_rate"]), r["file"]]
@@ -222,8 +231,9 @@ def cmd_analyze(args, settings):
         wanted = regime.accepted_regimes(args.expect)
         if not wanted:
             raise InputError(f"--expect: unknown regime '{args.expect}' (continuous_brittle_crushing, "
-                             f"intermittent_crushing, frequency_lock_in, not_applicable, or "
-                             f"CBR/ICR/FLI, random, self-excited)")
+                             f"intermittent_crushing, frequency_lock_in, no_interaction, "
+                             f"intermittent_contact, not_applicable, or CBR/ICR/FLI, random, "
+                             f"self-excited)")
     result, ctx = analyze(args.file, settings)
     if args.plots:
         from . import plots

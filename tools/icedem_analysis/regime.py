@@ -11,10 +11,15 @@ vertical structure crushing level ice:
       every cycle;
   continuous brittle crushing (CBR), high speed: random broadband load, no
       dominant periodicity of the load.
-The paper (Section 4) uses "self-excited vibration" for its periodic
-low-speed case (v = 0.04 m/s) and "random vibration" for v >= 0.2 m/s.
+All three presume that the ice crushes against the structure without pause.
+Two verdicts say where it does not: no_interaction (the pile is barely
+touched) and intermittent_contact (separate impacts, the pile free most of
+the time). The paper (Section 4) uses "self-excited vibration" for its
+periodic low-speed case (v = 0.04 m/s) and "random vibration" for v >= 0.2 m/s.
 
 The rules below are applied in order; every threshold is a named constant.
+Each verdict carries a confidence (high, medium, low) lowered by named
+caveats: evidence near a threshold, few cycles, a short record.
 """
 
 from dataclasses import dataclass, field
@@ -22,14 +27,30 @@ from dataclasses import dataclass, field
 CBR = "continuous_brittle_crushing"
 ICR = "intermittent_crushing"
 FLI = "frequency_lock_in"
+NO_INTERACTION = "no_interaction"
+INTERMITTENT_CONTACT = "intermittent_contact"
 INDETERMINATE = "indeterminate"
 NOT_APPLICABLE = "not_applicable"
 
+#: contact: below this share of the window with pile_contacts > 0 the pile
+#: is "barely touched": the ice is away from it nine tenths of the time, the
+#: few contacts carry no crushing regime (the demo's train of impacts is in
+#: contact 26 % of the time, sustained crushing ~100 %)
+NO_CONTACT_SHARE = 0.10
+#: contact: below this share the pile is free more than it is in contact:
+#: the ice strikes it in separate impacts; ICR, FLI and CBR all describe
+#: ice crushing against the structure without pause
+SUSTAINED_CONTACT_SHARE = 0.5
 #: load periodic when its first autocorrelation peak is at least this high.
 #: A periodic load over >= 5 cycles gives r ~ 1 - T/N >= 0.8 (biased
 #: estimator); band-limited random crushing gives |r| < 0.2 after the
 #: first zero crossing. 0.5 sits between the two.
 PERIODIC_ACF = 0.5
+#: load cycles (cycles.py) are regular when at least this many drops are
+#: spaced with a coefficient of variation up to REGULAR_CV: the spacings of
+#: the largest excursions of a random load scatter by ~50 %
+REGULAR_MIN_DROPS = 3
+REGULAR_CV = 0.25
 #: lock-in band of the load/response frequency relative to f_n. FLI locks
 #: at or slightly below the natural frequency (ISO 19906 dynamic ice
 #: actions; Kärnä, Sodhi, Hendrikse); the width of the band is this tool's
@@ -45,20 +66,49 @@ MOVING_WITH_ICE_FRACTION = 0.10
 #: of velocity amplitude V spends 14 % of its cycle within 0.1 V of it
 FLI_MIN_SHARE = 0.05
 #: ICR: the structure moves with the ice during the loading phase, which is
-#: most of the cycle (the paper's Fig. 15: 5.5 s of an 8.5 s cycle)
+#: most of the cycle (the paper's Fig. 15: 5.5 s of an 8.5 s cycle); random
+#: crushing keeps the relative velocity near V (0 % in the paper at 0.2 m/s)
 ICR_MIN_SHARE = 0.20
+#: saw-tooth: the load rises (10 -> 90 %) at least this many times slower
+#: than it drops (90 -> 10 %); a sinusoid or a symmetric triangle gives 1,
+#: the paper's cycle (Fig. 15) about 3 (rise 216-222 s, drop within ~2 s)
+SAWTOOTH_RATIO = 2.0
+#: failures concentrated in the drops: the failure rate inside the drops is
+#: at least this many times the rate in the rest of the window (the paper:
+#: "varies near a small value" while loading, a burst in the unloading)
+FAILURE_BURST_RATIO = 2.0
+#: the pile moves with the ice during most of the rise (the paper's loading
+#: stage: relative velocity zero throughout)
+MOVING_IN_RISES = 0.5
 #: coherence of load and bond failures above this is reported as "failures
-#: synchronised with the load" (evidence only, not a rule)
+#: synchronised with the load" (evidence only, not a rule); it needs this
+#: many Welch segments to mean anything (1/K is its value for unrelated signals)
 COHERENT = 0.5
+COHERENCE_MIN_SEGMENTS = 4
+#: record length, in natural periods, below which a verdict built on the
+#: spectrum or the autocorrelation loses confidence: 9 periods give pwelch's
+#: 8 segments of 2 periods each; below 4 the autocorrelation (lags up to half
+#: the window) cannot show two cycles at f_n
+FULL_WINDOW_PERIODS = 9.0
+SHORT_WINDOW_PERIODS = 4.0
+#: a measured value within this relative margin above a threshold it has to
+#: pass (or below one it must stay under) counts as "near the threshold"
+NEAR = 0.5
+#: caveat weights: confidence high with none, medium with one minor, low
+#: with two minor or one major
+MINOR, MAJOR = 1, 2
 
 PAPER_TERMS = {
     CBR: "random vibration (brittle crushing)",
     ICR: "self-excited vibration (periodic)",
     FLI: "self-excited vibration (periodic, at the natural frequency)",
-    INDETERMINATE: "periodic, not matched",
+    NO_INTERACTION: "no ice action (the ice does not reach the pile)",
+    INTERMITTENT_CONTACT: "separate impacts, no steady crushing",
+    INDETERMINATE: "not matched",
     NOT_APPLICABLE: "fixed structure",
 }
-ISO_TERMS = {CBR: "CBR", ICR: "ICR", FLI: "FLI", INDETERMINATE: "-", NOT_APPLICABLE: "-"}
+ISO_TERMS = {CBR: "CBR", ICR: "ICR", FLI: "FLI", NO_INTERACTION: "-",
+             INTERMITTENT_CONTACT: "-", INDETERMINATE: "-", NOT_APPLICABLE: "-"}
 
 #: names accepted for --expect: ours, ISO's abbreviations, the paper's words
 _ALIASES = {
@@ -66,6 +116,8 @@ _ALIASES = {
           "random", "random_vibration", "brittle"},
     ICR: {ICR, "icr", "intermittent"},
     FLI: {FLI, "fli", "lock_in", "lockin", "frequency_lockin", "lock"},
+    NO_INTERACTION: {NO_INTERACTION, "no_contact", "untouched", "no_ice_action"},
+    INTERMITTENT_CONTACT: {INTERMITTENT_CONTACT, "impacts", "separate_impacts"},
     NOT_APPLICABLE: {NOT_APPLICABLE, "fixed", "fixed_pile", "none"},
     INDETERMINATE: {INDETERMINATE},
 }
@@ -99,11 +151,43 @@ class Evidence:
     displacement_acf: float = 0.0
     moving_with_ice: float = None    # share of time |v_rel| < 0.1 V
     coherence: float = None          # load vs bond failures at dominant frequency
-    coherence_load_frequency: float = None  # same, at 1/load_period
+    coherence_load_frequency: float = None  # same, at the load frequency
+    contact: object = None           # contact.Contact (None: sustained contact assumed)
+    cycles: object = None            # cycles.Cycles (None: not evaluated)
+    window_periods: float = None     # window length in natural periods
+    welch_segments: int = 8          # segments the spectrum averaged
+    segment_periods: float = None    # natural periods per Welch segment
+    window_note: str = None          # why the window includes the start-up, if it does
+
+    @property
+    def acf_frequency(self):
+        return 1.0 / self.load_period if self.load_period else None
+
+    @property
+    def regular_cycles(self):
+        c = self.cycles
+        return (c is not None and c.count >= REGULAR_MIN_DROPS and c.period_cv is not None
+                and c.period_cv <= REGULAR_CV)
+
+    @property
+    def load_periodic(self):
+        return (self.load_period is not None and self.load_acf >= PERIODIC_ACF) or self.regular_cycles
 
     @property
     def load_frequency(self):
-        return 1.0 / self.load_period if self.load_period else None
+        """Frequency of the periodic load: the autocorrelation's where it is
+        periodic, else that of regular cycles; None for a random load."""
+        if self.load_period is not None and self.load_acf >= PERIODIC_ACF:
+            return self.acf_frequency
+        if self.regular_cycles:
+            return 1.0 / self.cycles.period
+        return None
+
+    @property
+    def load_frequency_source(self):
+        if self.load_period is not None and self.load_acf >= PERIODIC_ACF:
+            return "autocorrelation"
+        return "load cycles" if self.regular_cycles else None
 
 
 @dataclass
@@ -112,6 +196,7 @@ class Verdict:
     load_character: str
     reason: str
     checks: list = field(default_factory=list)    # (name, value, outcome, rule)
+    caveats: list = field(default_factory=list)   # (text, weight)
 
     @property
     def paper_term(self):
@@ -121,9 +206,20 @@ class Verdict:
     def iso_term(self):
         return ISO_TERMS[self.regime]
 
+    @property
+    def confidence(self):
+        if self.regime == INDETERMINATE:
+            return "low"
+        score = sum(w for _, w in self.caveats)
+        return "high" if score == 0 else "medium" if score == MINOR else "low"
+
 
 def _fmt(value, spec=".3g"):
     return "n/a" if value is None else format(value, spec)
+
+
+def _pct(value):
+    return "n/a" if value is None else f"{value * 100:.1f} %"
 
 
 def _band_outcome(ratio, tol=0.0):
@@ -135,17 +231,127 @@ def _band_outcome(ratio, tol=0.0):
     return "below the lock-in band" if ratio < lo else "above the lock-in band"
 
 
+def _near_above(value, threshold):
+    """value passes `>= threshold` but by less than the NEAR margin"""
+    return value is not None and threshold <= value < threshold * (1.0 + NEAR)
+
+
+def _contact_checks(ev):
+    c = ev.contact
+    if c is None:
+        return []
+    gap = f", mean free interval {_fmt(c.mean_gap_s)} s" if c.mean_gap_s is not None else ""
+    episode = f", mean contact {_fmt(c.mean_episode_s)} s" if c.mean_episode_s is not None else ""
+    outcome = ("barely touched" if c.share < NO_CONTACT_SHARE else
+               "separate impacts" if c.share < SUSTAINED_CONTACT_SHARE else "sustained contact")
+    return [("ice-pile contact", f"in contact {_pct(c.share)} of the window, {c.episodes} contact "
+             f"episode(s){episode}{gap}", outcome,
+             f"barely touched below {NO_CONTACT_SHARE:.0%}, separate impacts below "
+             f"{SUSTAINED_CONTACT_SHARE:.0%}")]
+
+
+def _cycle_checks(ev):
+    c = ev.cycles
+    if c is None:
+        return []
+    f_n = ev.natural_frequency
+    if c.count == 0:
+        return [("load cycles", f"no load drop of at least {c.swing / 1e3:.4g} kN (40 % of the "
+                 "load range) in the window", "no cycle", "zigzag of the load low-passed at 5 f_n")]
+    if c.period is not None:
+        period = (f"period {_fmt(c.period)} s = {c.period * f_n:.3g} natural periods"
+                  + (f", spacing CV {_fmt(c.period_cv, '.2f')}" if c.period_cv is not None else ""))
+    else:
+        period = (f"one drop, the rise before it lasted {_fmt(c.longest_rise)} s = "
+                  f"{c.longest_rise * f_n:.3g} natural periods (a lower bound of the period)")
+    checks = [("load cycles", f"{c.count} drop(s) at {', '.join(f'{t:.3g}' for t in c.peak_times[:8])}"
+               f"{' ...' if c.count > 8 else ''} s; {period}",
+               "regular" if ev.regular_cycles else "too few or irregular for a period"
+               if c.count < REGULAR_MIN_DROPS else "irregular",
+               f"drops of >= 40 % of the load range; regular: >= {REGULAR_MIN_DROPS} drops, "
+               f"spacing CV <= {REGULAR_CV}")]
+    shape = ("saw-tooth" if c.shape_ratio >= SAWTOOTH_RATIO else "not a saw-tooth")
+    checks.append(("saw-tooth shape", f"median rise/drop time {c.shape_ratio:.3g}"
+                   + (" (partial rises only: a lower bound)" if c.shape_from_partial else ""),
+                   shape, f"saw-tooth if rise (10-90 %) >= {SAWTOOTH_RATIO:g} x drop (90-10 %)"))
+    if c.failure_ratio is not None:
+        ratio = "all failures" if c.failure_ratio == float("inf") else f"{c.failure_ratio:.3g} x"
+        checks.append(("failures in the drops", f"rate in the drops {ratio} the rate elsewhere; "
+                       f"{_pct(c.failures_in_drops)} of the failures in {_pct(c.drop_time_share)} of "
+                       f"the time", "concentrated in the drops" if c.failure_ratio >=
+                       FAILURE_BURST_RATIO else "not concentrated",
+                       f"concentrated if >= {FAILURE_BURST_RATIO:g} x"))
+    if c.moving_in_rises is not None:
+        checks.append(("moving with the ice in the rises", f"{_pct(c.moving_in_rises)} of the rise time",
+                       "pile carried by the ice while the load builds" if c.moving_in_rises >=
+                       MOVING_IN_RISES else "pile not carried", f">= {MOVING_IN_RISES:.0%}"))
+    return checks
+
+
+def _window_caveats(ev, spectral):
+    """Caveats of a short record; `spectral`: the verdict leans on the
+    spectrum or the autocorrelation, whose quality the record length sets."""
+    caveats = []
+    if ev.window_note:
+        caveats.append(("the window includes the start-up (" + ev.window_note + ")", MINOR))
+    if spectral and ev.window_periods is not None and ev.window_periods < FULL_WINDOW_PERIODS:
+        weight = MAJOR if ev.window_periods < SHORT_WINDOW_PERIODS else MINOR
+        caveats.append((f"short window: {ev.window_periods:.3g} natural periods (pwelch's 8 segments "
+                        f"of 2 periods need {FULL_WINDOW_PERIODS:g}); the spectrum averaged "
+                        f"{ev.welch_segments} segment(s)", weight))
+    if spectral and ev.segment_periods is not None and ev.segment_periods < 2.0:
+        caveats.append((f"the Welch segments hold {ev.segment_periods:.3g} natural periods (< 2): the "
+                        "displacement peak is not resolved", MAJOR))
+    return caveats
+
+
 def classify(ev):
     """Apply the rules of docs/analysis.md section 5 to the evidence.
     Each check is (name, measured value, outcome, rule)."""
-    periodic = ev.load_period is not None and ev.load_acf >= PERIODIC_ACF
+    periodic = ev.load_periodic
     character = "periodic" if periodic else "random"
-    checks = [("load periodicity", f"first ACF peak {_fmt(ev.load_acf, '.2f')} at lag "
-               f"{_fmt(ev.load_period)} s", character, f"periodic if >= {PERIODIC_ACF}")]
+    checks = _contact_checks(ev)
+    checks.append(("load periodicity", f"first ACF peak {_fmt(ev.load_acf, '.2f')} at lag "
+                   f"{_fmt(ev.load_period)} s", "periodic" if ev.load_acf >= PERIODIC_ACF and
+                   ev.load_period else "not periodic by the autocorrelation",
+                   f"periodic if >= {PERIODIC_ACF} (lags up to half the window)"))
+    c = ev.contact
+    if c is not None and c.share < NO_CONTACT_SHARE:
+        caveats = []
+        if c.share > 0:
+            caveats.append((f"the ice touches the pile {_pct(c.share)} of the window", MINOR))
+        what = ("the ice never touches the pile in the window" if not c.touched else
+                f"the ice touches the pile only {_pct(c.share)} of the window ({c.episodes} contact "
+                f"episode(s))")
+        return Verdict(NO_INTERACTION, "no load", f"{what}: no ice-structure interaction, so no ice "
+                       "load to speak of and no vibration regime", checks, caveats)
+    impacts = c is not None and c.share < SUSTAINED_CONTACT_SHARE
+    if impacts:
+        character = "separate impacts"
     if ev.fixed:
         return Verdict(NOT_APPLICABLE, character,
                        "fixed pile (pile_fixed = 1): the structure does not move, so there is no "
                        f"vibration regime; the load itself is {character}", checks)
+    if impacts:
+        caveats = []
+        if c.share >= SUSTAINED_CONTACT_SHARE * 0.8:
+            caveats.append((f"contact {_pct(c.share)} of the window, near the "
+                            f"{SUSTAINED_CONTACT_SHARE:.0%} of sustained contact", MINOR))
+        if c.episodes == 1:
+            caveats.append(("a single contact episode in the window: one impact, not a train of "
+                            "them", MAJOR))
+        elif c.episodes < 3:
+            caveats.append((f"only {c.episodes} contact episodes in the window", MINOR))
+        gap = f", free for {_fmt(c.mean_gap_s)} s between them" if c.mean_gap_s is not None else ""
+        return Verdict(INTERMITTENT_CONTACT, character,
+                       f"the pile is free {_pct(c.free_share)} of the window: the ice strikes it in "
+                       f"{c.episodes} separate impact(s) lasting {_fmt(c.mean_episode_s)} s on average"
+                       f"{gap}; there is no sustained crushing, so none of the crushing regimes "
+                       "(ICR, FLI, CBR) applies", checks, caveats)
+    return _compliant(ev, checks, periodic, character)
+
+
+def _compliant(ev, checks, periodic, character):
     f_n = ev.natural_frequency
     share = ev.moving_with_ice
     lo, hi = LOCK_IN_BAND
@@ -158,45 +364,121 @@ def classify(ev):
     disp_band = _band_outcome(disp_ratio, tol)
     moving_fli = share is not None and share >= FLI_MIN_SHARE
     moving_icr = share is not None and share >= ICR_MIN_SHARE
-    below = load_ratio is not None and load_ratio < ICR_MAX_RATIO
     if share is None:
         moving = "ice speed is 0"
     else:
         moving = ("enough for ICR and FLI" if moving_icr else
                   "enough for FLI only" if moving_fli else "too short for ICR and FLI")
     synchronised = (ev.coherence_load_frequency or 0.0) >= COHERENT
+    source = ev.load_frequency_source
     checks += [
-        ("load frequency / f_n", f"{_fmt(f_load)} Hz / {f_n:.3g} Hz = {_fmt(load_ratio)}",
+        ("load frequency / f_n", f"{_fmt(f_load)} Hz / {f_n:.3g} Hz = {_fmt(load_ratio)}"
+         + (f" (from the {source})" if source else ""),
          load_band if periodic else "not used: the load is not periodic",
          f"lock-in band {lo}..{hi}; ICR below {ICR_MAX_RATIO}"),
         ("displacement PSD peak / f_n", f"{_fmt(ev.dominant_frequency)} Hz / {f_n:.3g} Hz = "
          f"{_fmt(disp_ratio)}", disp_band, f"lock-in band {lo}..{hi} +- 1 bin"),
-        ("time moving with the ice", f"{_fmt(share * 100 if share is not None else None, '.1f')} % "
-         f"with |v_rel| < {MOVING_WITH_ICE_FRACTION:g} V", moving,
-         f"FLI >= {FLI_MIN_SHARE:.0%}, ICR >= {ICR_MIN_SHARE:.0%}"),
-        ("coherence load / bond failures", f"{_fmt(ev.coherence, '.2f')} at the dominant frequency, "
-         f"{_fmt(ev.coherence_load_frequency, '.2f')} at the load frequency",
-         "synchronised" if synchronised else "not synchronised",
-         f">= {COHERENT} at the load frequency; evidence only"),
+        ("time moving with the ice", f"{_pct(share)} with |v_rel| < {MOVING_WITH_ICE_FRACTION:g} V",
+         moving, f"FLI >= {FLI_MIN_SHARE:.0%}, ICR >= {ICR_MIN_SHARE:.0%}"),
     ]
+    checks += _cycle_checks(ev)
+    checks.append(("coherence load / bond failures", f"{_fmt(ev.coherence, '.2f')} at the dominant "
+                   f"frequency, {_fmt(ev.coherence_load_frequency, '.2f')} at the load frequency",
+                   "synchronised" if synchronised else "not synchronised" if
+                   ev.coherence_load_frequency is not None else "not evaluated",
+                   f">= {COHERENT} at the load frequency, with >= {COHERENCE_MIN_SEGMENTS} Welch "
+                   "segments; evidence only"))
     load_in_band = load_band == "in the lock-in band"
     disp_in_band = disp_band == "in the lock-in band"
-    if not periodic:
-        return Verdict(CBR, character, "the load has no dominant periodicity (random, broadband): "
-                       "continuous brittle crushing", checks)
-    if load_in_band and disp_in_band and moving_fli:
+    if periodic and load_in_band and disp_in_band and moving_fli:
+        caveats = _window_caveats(ev, spectral=True)
+        if source == "autocorrelation" and _near_above(ev.load_acf, PERIODIC_ACF):
+            caveats.append((f"load autocorrelation {ev.load_acf:.2f}, near the {PERIODIC_ACF} of a "
+                            "periodic load", MINOR))
+        if _near_above(share, FLI_MIN_SHARE):
+            caveats.append((f"the pile moves with the ice {_pct(share)} of the time, near the "
+                            f"{FLI_MIN_SHARE:.0%} of lock-in", MINOR))
         return Verdict(FLI, character, "periodic load and displacement at the natural frequency, "
-                       "the pile moving with the ice for part of each cycle: frequency lock-in", checks)
-    if below and moving_icr:
-        return Verdict(ICR, character, "periodic saw-tooth load with a period well above the natural "
-                       "period, the pile moving with the ice while the load builds up: "
-                       "intermittent crushing", checks)
+                       "the pile moving with the ice for part of each cycle: frequency lock-in",
+                       checks, caveats)
+    icr, why_not_icr = _icr(ev, share)
+    if icr is not None:
+        icr.checks = checks
+        return icr
+    if not periodic and (share is None or share < ICR_MIN_SHARE):
+        caveats = _window_caveats(ev, spectral=True)
+        if share is not None and share >= FLI_MIN_SHARE:
+            caveats.append((f"the pile moves with the ice {_pct(share)} of the time: more than random "
+                            f"crushing, where the relative velocity stays near V", MINOR))
+        if ev.load_period is not None and ev.load_acf >= PERIODIC_ACF * 0.8:
+            caveats.append((f"load autocorrelation {ev.load_acf:.2f}, near the {PERIODIC_ACF} of a "
+                            "periodic load", MINOR))
+        still = ("the pile never moves with the ice" if not share else
+                 f"the pile moves with the ice only {_pct(share)} of the time")
+        return Verdict(CBR, character, "the load has no dominant periodicity (random, broadband) and "
+                       f"{still}: continuous brittle crushing", checks, caveats)
     why = []
-    if not (load_in_band and disp_in_band):
+    if periodic and not (load_in_band and disp_in_band):
         why.append("load and displacement frequencies not both in the lock-in band")
-    if not below:
-        why.append("load frequency not below the lock-in band")
-    if not moving_fli or (below and not moving_icr):
-        why.append("the pile does not move with the ice long enough")
-    return Verdict(INDETERMINATE, character, "periodic load, but neither the FLI nor the ICR rule "
-                   "holds (" + "; ".join(why) + ")", checks)
+    if periodic and load_in_band and disp_in_band and not moving_fli:
+        why.append("the pile does not move with the ice long enough for lock-in")
+    if ev.segment_periods is not None and ev.segment_periods < 2.0:
+        why.append(f"the Welch segments hold {ev.segment_periods:.3g} natural periods (< 2): the "
+                   "displacement peak is not resolved")
+    why += why_not_icr
+    what = "periodic load" if periodic else f"the pile moves with the ice {_pct(share)} of the time"
+    return Verdict(INDETERMINATE, character, f"{what}, but neither the FLI nor the ICR rule holds ("
+                   + "; ".join(why) + ")", checks)
+
+
+def _icr(ev, share):
+    """The ICR rule: the pile moves with the ice >= 20 % of the time, the load
+    builds up slowly and drops suddenly (saw-tooth), at least one drop, cycle
+    period (or, with one drop, the rise before it) above 1.25 natural periods.
+    Returns (Verdict or None, reasons it fails)."""
+    c = ev.cycles
+    f_n = ev.natural_frequency
+    why = []
+    if share is None or share < ICR_MIN_SHARE:
+        why.append(f"the pile moves with the ice {_pct(share)} of the time (ICR needs "
+                   f"{ICR_MIN_SHARE:.0%})")
+    if c is None or c.count == 0:
+        why.append("no load drop in the window (a load still building up: run longer)")
+        return None, why
+    if c.shape_ratio < SAWTOOTH_RATIO:
+        why.append(f"the load rises {c.shape_ratio:.3g} x as long as it drops, not a saw-tooth "
+                   f"(>= {SAWTOOTH_RATIO:g})")
+    period = c.period if c.period is not None else c.longest_rise
+    if period * f_n < 1.0 / ICR_MAX_RATIO:
+        why.append(f"load cycle {period:.3g} s = {period * f_n:.3g} natural periods, not above "
+                   f"{1.0 / ICR_MAX_RATIO:.3g}")
+    if why:
+        return None, why
+    caveats = [w for w in _window_caveats(ev, spectral=False)]
+    if c.count == 1:
+        caveats.append(("one load cycle in the window: the period is only bounded from below; a "
+                        "longer record would show whether the cycle repeats", MAJOR))
+    elif c.count == 2:
+        caveats.append(("two load cycles in the window", MINOR))
+    if c.period_cv is not None and c.period_cv > REGULAR_CV:
+        caveats.append((f"irregular cycles (spacing CV {c.period_cv:.2f})", MINOR))
+    if _near_above(share, ICR_MIN_SHARE):
+        caveats.append((f"the pile moves with the ice {_pct(share)} of the time, near the "
+                        f"{ICR_MIN_SHARE:.0%} of ICR", MINOR))
+    if _near_above(c.shape_ratio, SAWTOOTH_RATIO) or c.shape_from_partial:
+        caveats.append((f"saw-tooth shape weak or from partial rises only (rise/drop "
+                        f"{c.shape_ratio:.3g})", MINOR))
+    if c.failure_ratio is None or c.failure_ratio < FAILURE_BURST_RATIO:
+        caveats.append(("the bond failures are not concentrated in the load drops", MINOR))
+    if c.moving_in_rises is not None and c.moving_in_rises < MOVING_IN_RISES:
+        caveats.append((f"the pile moves with the ice only {_pct(c.moving_in_rises)} of the rise time",
+                        MINOR))
+    cycle = (f"{c.count} cycles of {c.period:.3g} s ({c.period * f_n:.3g} natural periods)"
+             if c.period is not None else
+             f"one cycle, its rise {c.longest_rise:.3g} s ({c.longest_rise * f_n:.3g} natural periods)")
+    burst = ("; the bond failures burst in the drops" if c.failure_ratio is not None and
+             c.failure_ratio >= FAILURE_BURST_RATIO else "")
+    return Verdict(ICR, "periodic saw-tooth" if c.count >= 2 else "saw-tooth",
+                   f"saw-tooth load ({cycle}, rising {c.shape_ratio:.3g} x as long as it drops), the "
+                   f"pile moving with the ice {_pct(share)} of the time while the load builds up"
+                   f"{burst}: intermittent crushing", [], caveats), []

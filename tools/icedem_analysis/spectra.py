@@ -1,13 +1,15 @@
 """Spectral and correlation estimates, all from scipy.signal.
 
 * Welch power spectral density with MATLAB pwelch's defaults (the paper used
-  pwelch, MATLAB 2009a): the record is cut into 8 segments with 50 % overlap,
+  pwelch, MATLAB 2009a) where the record allows them: 8 segments with 50 % overlap,
   segment length L = fix(N / (8 - 7 * 0.5)) = fix(N / 4.5), noverlap =
   fix(0.5 L), a symmetric Hamming window (MATLAB's hamming(L)),
   nfft = max(256, 2^nextpow2(L)), one-sided density scaling (units^2/Hz).
   One deliberate difference, documented in docs/analysis.md: each segment's
   mean is removed (detrend='constant') so that the mean ice load does not
   leak into the low-frequency bins; --detrend none restores pwelch exactly.
+  A record too short for 8 segments that each hold two natural periods gets
+  fewer segments (auto_segments), and the output says so;
 * magnitude-squared coherence (scipy.signal.coherence) with the same segments;
 * the biased, normalised autocorrelation (scipy.signal.correlate, FFT method)
   and its first non-zero-lag peak, the periodicity evidence of the regime rules;
@@ -25,13 +27,16 @@ from .errors import InputError
 #: fewest samples per Welch segment accepted; fewer gives a spectrum of a
 #: handful of bins, useless for finding a peak
 MIN_SEGMENT_SAMPLES = 32
+#: MATLAB pwelch's segment count, used whenever the record is long enough
+DEFAULT_SEGMENTS = 8
 
 
 @dataclass
 class WelchOptions:
-    """Welch settings; the defaults are MATLAB pwelch's."""
+    """Welch settings; the defaults are MATLAB pwelch's. segments None means
+    "automatic": 8 where the record allows it (auto_segments)."""
 
-    segments: int = 8
+    segments: int = None
     overlap: float = 0.5
     window: str = "hamming"
     nperseg: int = None     # overrides `segments` when given
@@ -39,7 +44,8 @@ class WelchOptions:
     detrend: str = "constant"
 
     def describe(self):
-        return (f"{self.segments} segments" if not self.nperseg else f"segments of {self.nperseg} samples") + \
+        count = self.segments or DEFAULT_SEGMENTS
+        return (f"{count} segments" if not self.nperseg else f"segments of {self.nperseg} samples") + \
             f", {self.overlap * 100:g} % overlap, {self.window} window, detrend {self.detrend}"
 
 
@@ -91,11 +97,13 @@ def welch_parameters(n, opts, fs=None, what="the spectrum"):
             raise InputError(f"record too short for {what}: {n} samples in the analysis window, "
                              f"but segments of {length} samples were asked for")
     else:
-        if opts.segments < 1:
-            raise InputError(f"Welch needs at least 1 segment, got {opts.segments}")
-        length = int(n / (opts.segments - (opts.segments - 1) * opts.overlap))
+        count = DEFAULT_SEGMENTS if opts.segments is None else opts.segments
+        if count < 1:
+            raise InputError(f"Welch needs at least 1 segment, got {count}")
+        length = int(n / (count - (count - 1) * opts.overlap))
     if length < MIN_SEGMENT_SAMPLES:
-        per = opts.segments - (opts.segments - 1) * opts.overlap
+        count = DEFAULT_SEGMENTS if opts.segments is None else opts.segments
+        per = count - (count - 1) * opts.overlap
         needed = math.ceil(MIN_SEGMENT_SAMPLES * per) if not opts.nperseg else MIN_SEGMENT_SAMPLES
         dur = f" ({n / fs:.3g} s)" if fs else ""
         raise InputError(f"record too short for {what}: the analysis window has {n} samples{dur}, "
@@ -107,6 +115,37 @@ def welch_parameters(n, opts, fs=None, what="the spectrum"):
     if nfft < length:
         raise InputError(f"Welch nfft ({nfft}) is shorter than the segment ({length} samples)")
     return length, noverlap, nfft
+
+
+def segments_fitting(n, overlap, min_length):
+    """Largest segment count K whose pwelch segments, L = N / (K - (K-1) r),
+    hold at least min_length samples: K <= (N / min_length - r) / (1 - r)."""
+    return int(math.floor((n / float(min_length) - overlap) / (1.0 - overlap) + 1e-9))
+
+
+def auto_segments(n, fs, opts, natural_frequency=0.0, min_periods=2.0):
+    """Welch options for a window of n samples, and a note (None when pwelch's
+    defaults are kept). With automatic segments (opts.segments None, no
+    nperseg) the count is 8, lowered until every segment holds min_periods
+    natural periods (a compliant pile) and MIN_SEGMENT_SAMPLES samples, but
+    never below 1: a short record gets fewer, shorter segments (coarser
+    frequency bins, noisier estimate) rather than a refusal."""
+    if opts.nperseg or opts.segments is not None:
+        return opts, None
+    needed = MIN_SEGMENT_SAMPLES
+    reason = f"{MIN_SEGMENT_SAMPLES} samples"
+    if natural_frequency > 0:
+        periods = int(math.ceil(min_periods * fs / natural_frequency))
+        if periods > needed:
+            needed, reason = periods, f"{min_periods:g} natural periods ({periods / fs:.3g} s)"
+    count = max(1, min(DEFAULT_SEGMENTS, segments_fitting(n, opts.overlap, needed)))
+    adapted = WelchOptions(segments=count, overlap=opts.overlap, window=opts.window,
+                           nperseg=None, nfft=opts.nfft, detrend=opts.detrend)
+    if count == DEFAULT_SEGMENTS:
+        return adapted, None
+    note = (f"Welch segments adapted to the record: K = {count} in pwelch's rule instead of "
+            f"{DEFAULT_SEGMENTS}, so that each segment holds {reason}")
+    return adapted, note
 
 
 def _detrend(opts):

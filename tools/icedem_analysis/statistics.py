@@ -24,6 +24,12 @@ LOAD_BUILDUP_FRACTION = 0.5
 #: a free transient decays as exp(-2 pi zeta n); with zeta = 0.15 (Table 2)
 #: three periods leave 6 % of it
 SETTLING_PERIODS = 3.0
+#: a compliant pile's window must hold this many natural periods: fewer
+#: leave no vibration to speak of (one Welch segment of two periods is the
+#: least that resolves the displacement peak, and a load cycle longer than
+#: the natural period cannot repeat in it); the automatic window gives up
+#: its settling time before it gets shorter than this
+MIN_WINDOW_PERIODS = 2.0
 #: default load-peak rule: prominence >= 1 standard deviation of the load,
 #: peaks at least 0.1 s apart
 PEAK_PROMINENCE_STD = 1.0
@@ -43,6 +49,7 @@ class Window:
     automatic: bool
     rule: str
     events: dict = field(default_factory=dict)
+    shortened: str = None     # why the automatic window includes the start-up, if it does
 
     @property
     def n(self):
@@ -63,18 +70,19 @@ def _first_time(t, mask):
 
 def steady_start(hist, settle=None):
     """Automatic start of the steady stage:
-        t_start = max(t_contact, t_ramp, t_load) + t_settle
+        t_start = max(max(t_contact, t_ramp) + t_settle, t_load)
     t_contact: first row with pile_contacts > 0;
     t_ramp:    first row with ice_speed >= 0.99 V (V = attribute ice_speed);
     t_load:    first row after contact with force_x >= 0.5 * the mean force_x
                of the second half of the record after contact;
     t_settle:  3 natural periods of the pile (0 for a fixed pile), or `settle`.
-    Returns (t_start, events dict)."""
+    The settling lets the free vibration started by the first impact and the
+    end of the ramp decay; a slow load build-up (t_load well after contact,
+    as in the first cycle of intermittent crushing) is quasi-static and
+    starts no transient, so no settling is added after it.
+    Returns (t_start, events dict); t_start is None when the ice never
+    touches the pile (events["t_contact"] None)."""
     t = hist.time
-    t_contact, i_contact = _first_time(t, hist.data["pile_contacts"] > 0)
-    if t_contact is None:
-        raise InputError(f"{hist.path}: no steady stage: pile_contacts is 0 in all {hist.n} rows "
-                         f"(the ice never touches the pile); give --from/--to to analyse anyway")
     target = hist.attrs["ice_speed"]
     t_ramp = float(t[0])
     if target > 0:
@@ -83,6 +91,14 @@ def steady_start(hist, settle=None):
             raise InputError(f"{hist.path}: no steady stage: ice_speed never reaches "
                              f"{RAMP_FRACTION:.0%} of the target {target:g} m/s in {hist.n} rows "
                              f"({t[-1] - t[0]:g} s); give --from/--to to analyse anyway")
+    t_contact, i_contact = _first_time(t, hist.data["pile_contacts"] > 0)
+    f_n = hist.attrs["pile_natural_frequency_hz"]
+    if settle is None:
+        settle = SETTLING_PERIODS / f_n if (not hist.fixed and f_n > 0) else 0.0
+    events = {"t_contact": t_contact, "t_ramp": t_ramp, "t_load": None, "t_settle": settle,
+              "load_reference": None}
+    if t_contact is None:
+        return None, events
     force = hist.data["force_x"][i_contact:]
     half = force[force.size // 2:]
     reference = float(half.mean()) if half.size else 0.0
@@ -90,50 +106,85 @@ def steady_start(hist, settle=None):
     if reference > 0:
         found, _ = _first_time(t[i_contact:], force >= LOAD_BUILDUP_FRACTION * reference)
         t_load = found if found is not None else t_contact
+    events.update(t_load=t_load, load_reference=reference)
+    return max(max(t_contact, t_ramp) + settle, t_load), events
+
+
+def _indices(hist, t_start, t_end):
+    i0 = int(np.searchsorted(hist.time, t_start - 1e-9 * hist.dt, side="left"))
+    i1 = int(np.searchsorted(hist.time, t_end + 1e-9 * hist.dt, side="right"))
+    return i0, i1
+
+
+def _periods(hist, duration):
     f_n = hist.attrs["pile_natural_frequency_hz"]
-    if settle is None:
-        settle = SETTLING_PERIODS / f_n if (not hist.fixed and f_n > 0) else 0.0
-    events = {"t_contact": t_contact, "t_ramp": t_ramp, "t_load": t_load, "t_settle": settle,
-              "load_reference": reference}
-    return max(t_contact, t_ramp, t_load) + settle, events
+    return duration * f_n if (not hist.fixed and f_n > 0) else None
 
 
 def analysis_window(hist, t_from=None, t_to=None, settle=None):
     """The window the statistics are taken over: [--from or automatic start,
-    --to or end of record]."""
+    --to or end of record]. The automatic start falls back, in this order:
+    the steady stage (steady_start); where that leaves fewer than
+    MIN_WINDOW_PERIODS natural periods, the first contact after the ramp
+    (the start-up then lies in the window, Window.shortened says so); where
+    the ice never touches the pile (or only in the last sample), the end of
+    the ramp, so that an untouched pile is still analysed."""
     t = hist.time
     events = {}
     automatic = t_from is None
-    if automatic:
-        t_start, events = steady_start(hist, settle)
-        rule = (f"automatic: max(first contact {events['t_contact']:.3f} s, ramp end "
-                f"{events['t_ramp']:.3f} s, load build-up {events['t_load']:.3f} s) + settling "
-                f"{events['t_settle']:.3f} s")
-    else:
-        t_start = float(t_from)
-        rule = "--from"
+    shortened = None
     t_end = float(t[-1]) if t_to is None else float(t_to)
-    rule += ", to end of record" if t_to is None else ", --to"
     if t_to is not None and not t[0] <= t_end <= t[-1] + 0.5 * hist.dt:
         raise InputError(f"{hist.path}: --to {t_end:g} s is outside the record "
                          f"({t[0]:g} .. {t[-1]:g} s)")
+    if automatic:
+        t_start, events = steady_start(hist, settle)
+        if t_start is None:
+            t_start = events["t_ramp"]
+            rule = (f"automatic: the ice never touches the pile, so the window runs from the ramp "
+                    f"end {t_start:.3f} s")
+        else:
+            rule = (f"automatic: max(max(first contact {events['t_contact']:.3f} s, ramp end "
+                    f"{events['t_ramp']:.3f} s) + settling {events['t_settle']:.3f} s, load "
+                    f"build-up {events['t_load']:.3f} s)")
+            periods = _periods(hist, t_end - t_start)
+            if t_start >= t_end or (periods is not None and periods < MIN_WINDOW_PERIODS):
+                early = max(events["t_contact"], events["t_ramp"])
+                left = "none" if t_start >= t_end else f"{t_end - t_start:.3g} s"
+                shortened = (f"the steady stage ({rule.split(': ', 1)[1]}) would leave {left} of "
+                             f"record, fewer than {MIN_WINDOW_PERIODS:g} natural periods; the window "
+                             f"starts at the first contact after the ramp instead, so the start-up "
+                             f"transient is in it")
+                t_start = early
+                rule = (f"automatic, shortened record: from max(first contact "
+                        f"{events['t_contact']:.3f} s, ramp end {events['t_ramp']:.3f} s), no "
+                        f"settling")
+                i0, i1 = _indices(hist, t_start, t_end)
+                if i1 - i0 < 2:
+                    t_start = events["t_ramp"]
+                    shortened = ("the ice touches the pile only at the end of the record; the window "
+                                 "runs from the ramp end")
+                    rule = f"automatic: contact only at the end of the record, from the ramp end {t_start:.3f} s"
+    else:
+        t_start = float(t_from)
+        rule = "--from"
+    rule += ", to end of record" if t_to is None else ", --to"
     if not automatic and not t[0] - 0.5 * hist.dt <= t_start <= t[-1]:
         raise InputError(f"{hist.path}: --from {t_start:g} s is outside the record "
                          f"({t[0]:g} .. {t[-1]:g} s)")
     if t_start >= t_end:
         if automatic:
-            raise InputError(f"{hist.path}: record too short for a steady stage: it would start at "
+            raise InputError(f"{hist.path}: record too short: the window would start at "
                              f"{t_start:.3f} s ({rule.split(', to')[0]}) but the record ends at "
                              f"{t_end:.3f} s ({hist.n} samples); run longer or give --from/--to")
         raise InputError(f"{hist.path}: empty analysis window: --from {t_start:g} s is not before "
                          f"the end {t_end:g} s")
-    i0 = int(np.searchsorted(t, t_start - 1e-9 * hist.dt, side="left"))
-    i1 = int(np.searchsorted(t, t_end + 1e-9 * hist.dt, side="right"))
+    i0, i1 = _indices(hist, t_start, t_end)
     if i1 - i0 < 2:
         raise InputError(f"{hist.path}: analysis window {t_start:g} .. {t_end:g} s holds "
                          f"{i1 - i0} sample(s); at least 2 are needed")
     return Window(i0=i0, i1=i1, t_start=float(t[i0]), t_end=float(t[i1 - 1]),
-                  automatic=automatic, rule=rule, events=events)
+                  automatic=automatic, rule=rule, events=events, shortened=shortened)
 
 
 def load_statistics(force, fs, prominence_std=PEAK_PROMINENCE_STD, distance_s=PEAK_DISTANCE_S):

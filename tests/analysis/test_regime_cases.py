@@ -1,0 +1,174 @@
+"""Regime verdicts on the synthetic records that the first verdict got wrong
+or refused (issue 16): a saw-tooth window of two long cycles, an untouched
+and a barely touched pile, a train of impacts, and short records of a slow
+pile that pwelch's 8 segments cannot cover."""
+
+import shutil
+import tempfile
+import unittest
+
+import synthetic_history as syn
+from icedem_analysis import regime
+from icedem_analysis.analysis import Settings, analyze
+from icedem_analysis.spectra import WelchOptions
+
+#: the wind turbine's natural frequency (inputs/wind_turbine.toml)
+F_N_WT = 0.282
+
+
+class _Files(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="icedem-analysis-")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+
+class TwoLongSawToothCycles(_Files):
+    """The record of the issue: 40 s at 0.04 m/s on the wind turbine's pile
+    (f_n = 0.282 Hz), contact at 3 s, saw-tooth cycles of 18 s (85 % loading
+    with the pile carried by the ice, 15 % drop with a failure burst)."""
+
+    PERIOD = 18.0
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.path = syn.intermittent_crushing(f"{cls.tmp}/icr40.h5", period=cls.PERIOD, f_n=F_N_WT,
+                                             duration=40.0, contact=3.0)
+        cls.result, _ = analyze(cls.path)
+
+    def test_default_options_give_intermittent_crushing(self):
+        # refused before ("record too short ... 31.9 s"); now analysed with adapted segments
+        r = self.result
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertTrue(r["psd"]["segments_adapted"])
+        self.assertLess(r["psd"]["segments"], 8)
+        # each segment holds the 2 natural periods (7.09 s) the adaptation aims at
+        self.assertGreaterEqual(r["psd"]["segment_natural_periods"], 2.0)
+
+    def test_two_cycles_and_their_period(self):
+        # window 13.6 .. 40 s holds the drops at 3 + 0.85 * 18 = 18.3 s and 36.3 s;
+        # the zigzag times them on the low-passed load (zero-phase, so no lag) to a
+        # few samples: period within 0.1 s (0.6 %)
+        c = self.result["evidence"]["cycles"]
+        self.assertEqual(c["count"], 2)
+        self.assertAlmostEqual(c["period_s"], self.PERIOD, delta=0.1)
+        for t, expected in zip(c["peak_times_s"], (18.3, 36.3)):
+            self.assertAlmostEqual(t, expected, delta=0.15)
+
+    def test_saw_tooth_and_failure_burst(self):
+        # the complete rise: 10 -> 90 % of 15.3 s = 12.24 s; the drop 90 -> 10 % of
+        # 2.7 s = 2.16 s: ratio 5.67; the 5 kN noise and the low-pass move each
+        # crossing by < 0.1 s: tolerance 10 %. Failures 400 /s in the drop against
+        # 20 /s while loading: ratio ~10 (the timed drop covers most of the burst)
+        c = self.result["evidence"]["cycles"]
+        self.assertAlmostEqual(c["shape_ratio"], 12.24 / 2.16, delta=0.1 * 12.24 / 2.16)
+        self.assertEqual(c["rise_partial"], [True, False])  # the window cut the first rise
+        self.assertGreater(c["failure_rate_ratio_drops"], regime.FAILURE_BURST_RATIO * 2)
+        self.assertGreater(c["moving_with_ice_in_rises"], 0.95)
+
+    def test_confidence_medium_with_two_cycles(self):
+        self.assertEqual(self.result["regime_confidence"], "medium")
+        self.assertEqual(self.result["regime_caveats"], ["two load cycles in the window"])
+
+    def test_autocorrelation_alone_cannot_see_it(self):
+        # the reason for the cycle analysis: the cycle (18 s) is longer than half the
+        # window (13.2 s), so the autocorrelation finds no periodicity
+        self.assertFalse(self.result["evidence"]["load_acf_period_s"])
+
+    def test_what_the_issue_tried(self):
+        # `--from 5 --segments 2` called it continuous brittle crushing before
+        r, _ = analyze(self.path, Settings(t_from=5.0, welch=WelchOptions(segments=2)))
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertEqual(r["evidence"]["cycles"]["count"], 2)
+
+
+class ThreeLongCycles(_Files):
+    def test_three_cycles_high_confidence(self):
+        # 70 s at 0.04 m/s, 18 s cycles: drops at 18.3, 36.3, 54.3 s in the window
+        # 13.6 .. 70 s: three regular cycles, nothing near a threshold: high
+        path = syn.intermittent_crushing(f"{self.tmp}/icr70.h5", period=18.0, f_n=F_N_WT,
+                                         duration=70.0, contact=3.0)
+        r, _ = analyze(path)
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertEqual(r["evidence"]["cycles"]["count"], 3)
+        self.assertEqual(r["regime_confidence"], "high")
+
+
+class UntouchedPile(_Files):
+    def test_no_interaction(self):
+        # called continuous brittle crushing before; the pile_contacts are all 0, the
+        # window runs from the ramp end (0.99 s) to the end
+        r, _ = analyze(syn.untouched_pile(f"{self.tmp}/none.h5"))
+        self.assertEqual(r["regime"], regime.NO_INTERACTION)
+        self.assertEqual(r["regime_confidence"], "high")
+        self.assertEqual(r["evidence"]["contact"]["share"], 0.0)
+        self.assertEqual(r["load_max"], 0.0)
+        self.assertAlmostEqual(r["window"]["t_start"], 0.99, delta=syn.DT)
+
+    def test_barely_touched(self):
+        # one 0.3 s touch at 15 s of a 20 s record: the window starts at the touch
+        # (the steady stage would begin after the record), contact 0.3 / 5 = 6 %:
+        # below the 10 % of "barely touched"
+        r, _ = analyze(syn.untouched_pile(f"{self.tmp}/touch.h5", touch=(15.0, 15.3)))
+        self.assertEqual(r["regime"], regime.NO_INTERACTION)
+        self.assertAlmostEqual(r["evidence"]["contact"]["share"], 0.06, delta=0.002)
+        self.assertEqual(r["evidence"]["contact"]["episodes"], 1)
+        self.assertIsNotNone(r["window"]["shortened"])
+
+
+class TrainOfImpacts(_Files):
+    """The demo's kind of record: 20 ms impacts every 64-96 ms on a 10 Hz pile,
+    free about three quarters of the time."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.result, _ = analyze(syn.intermittent_impacts(f"{cls.tmp}/impacts.h5"))
+
+    def test_intermittent_contact(self):
+        r = self.result
+        self.assertEqual(r["regime"], regime.INTERMITTENT_CONTACT)
+        self.assertEqual(r["regime_confidence"], "high")
+        self.assertIn("separate impact", r["regime_reason"])
+
+    def test_contact_evidence(self):
+        # 20 ms of contact per 80 ms mean interval: 25 %; the jitter of the intervals
+        # (+-20 %) over the ~7 impacts of the 0.6 s window moves it by a few per cent
+        c = self.result["evidence"]["contact"]
+        self.assertAlmostEqual(c["share"], 0.25, delta=0.05)
+        self.assertGreaterEqual(c["episodes"], 6)
+        self.assertAlmostEqual(c["mean_episode_s"], 0.02, delta=0.002)   # 20 samples at 1 kHz
+
+
+class ShortRecordsOfASlowPile(_Files):
+    def test_twenty_seconds_of_random_crushing(self):
+        # 20 s at 0.2 m/s on the wind turbine's pile was refused ("a window of at least
+        # 31.9 s"); the steady stage 11.6 .. 20 s holds 2.36 natural periods: one
+        # Welch segment, CBR with low confidence (a short window is a major caveat)
+        r, _ = analyze(syn.continuous_brittle_crushing(f"{self.tmp}/cbr20.h5", f_n=F_N_WT,
+                                                       speed=0.2, duration=20.0))
+        self.assertEqual(r["regime"], regime.CBR)
+        self.assertEqual(r["psd"]["segments"], 1)
+        self.assertIn("adapted", r["psd"]["segments_note"])
+        self.assertEqual(r["regime_confidence"], "low")
+        self.assertTrue(any("short window" in c for c in r["regime_caveats"]))
+        self.assertAlmostEqual(r["window"]["natural_periods"], (20.0 - 1.0 - 3 / F_N_WT) * F_N_WT,
+                               delta=0.01)
+
+    def test_start_up_included_when_the_steady_stage_is_too_short(self):
+        # 12 s: the steady stage 11.6 .. 12 s is 0.1 natural periods; the window starts
+        # at the first contact (1 s) instead: 3.1 periods, with the start-up, said so
+        r, _ = analyze(syn.continuous_brittle_crushing(f"{self.tmp}/cbr12.h5", f_n=F_N_WT,
+                                                       speed=0.2, duration=12.0))
+        self.assertEqual(r["regime"], regime.CBR)
+        self.assertAlmostEqual(r["window"]["t_start"], syn.CONTACT, delta=syn.DT)
+        self.assertIn("start-up", r["window"]["shortened"])
+        self.assertTrue(any("start-up" in c for c in r["regime_caveats"]))
+
+
+if __name__ == "__main__":
+    unittest.main()
