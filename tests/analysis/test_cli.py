@@ -116,7 +116,30 @@ class Plots(_Runs):
         self.assertEqual([r["regime"] for r in obj["runs"]],
                          ["intermittent_crushing", "frequency_lock_in",
                           "continuous_brittle_crushing"])
+        # Fig. 13 a and b, and the Fig. 14 panel of the slowest and the fastest run
+        self.assertEqual([os.path.basename(p) for p in obj["plots"]],
+                         ["sweep_loads.png", "sweep_displacement.png", "sweep_interaction.png"])
+        self.assertEqual(obj["panel_runs"], [self.icr, self.cbr])
         self.assertPngs(obj["plots"])
+
+    def test_sweep_panels_chosen_by_speed(self):
+        # --panels 0.1,0.04 picks the lock-in (0.1 m/s) and the saw-tooth (0.04 m/s) runs;
+        # a column per run makes the figure wider: 2 columns of 4.5 in + 1 in at 110 dpi
+        outdir = f"{self.tmp}/panels"
+        code, out, err = run_main("sweep", self.cbr, self.icr, self.fli, "--json", "--plots", outdir,
+                                  "--panels", "0.1,0.04", "--panel-span", "10")
+        self.assertEqual(code, 0, err)
+        obj = json.loads(out)
+        self.assertEqual(sorted(obj["panel_runs"]), sorted([self.fli, self.icr]))
+        import matplotlib.image as mpimg
+        image = mpimg.imread(obj["plots"][-1])
+        self.assertEqual(image.shape[1], int(round((4.5 * 2 + 1.0) * 110)))
+
+    def test_sweep_bad_panels(self):
+        code, _, err = run_main("sweep", self.cbr, self.icr, "--plots", f"{self.tmp}/bad",
+                                "--panels", "0.3")
+        self.assertEqual(code, 2)
+        self.assertIn("no run at 0.3 m/s", err)
 
     def test_compare_labels_by_failure_model(self):
         mc = syn.continuous_brittle_crushing(f"{self.tmp}/mc.h5", duration=40.0,

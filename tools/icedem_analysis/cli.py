@@ -86,6 +86,12 @@ def build_parser():
                          "paper's 'random' / 'self-excited')")
     ps = sub.add_parser("sweep", parents=[common], help="ice-speed sweep summary (paper Fig. 13)")
     ps.add_argument("files", nargs="+", help="history files of the runs")
+    ps.add_argument("--panels", metavar="V1,V2,...",
+                    help="ice speeds (m/s) of the runs drawn in sweep_interaction.png, the paper's "
+                         "Fig. 14 (default: the slowest and the fastest run)")
+    ps.add_argument("--panel-span", type=float, metavar="S",
+                    help="draw the last S seconds of each window in sweep_interaction.png "
+                         "(default: the whole window)")
     pc = sub.add_parser("compare", parents=[common],
                         help="failure-model comparison (paper Fig. 7 and 9)")
     pc.add_argument("files", nargs="+", help="two or more history files")
@@ -248,13 +254,41 @@ def cmd_analyze(args, settings):
     return 0
 
 
+def panel_runs(items, panels):
+    """The (result, ctx) pairs drawn in the Fig. 14 panel: those whose ice
+    speed matches one of `panels` (comma-separated m/s, 0.1 % tolerance), or
+    the slowest and the fastest run."""
+    ordered = sorted(items, key=lambda item: item[0]["ice_speed"])
+    if not panels:
+        return [ordered[0]] if len(ordered) == 1 else [ordered[0], ordered[-1]]
+    chosen = []
+    for text in panels.split(","):
+        try:
+            speed = float(text)
+        except ValueError:
+            raise InputError(f"--panels takes ice speeds in m/s separated by commas, got "
+                             f"'{text}'") from None
+        match = [item for item in ordered if abs(item[0]["ice_speed"] - speed) <= 1e-3 * speed]
+        if not match:
+            have = ", ".join(f"{item[0]['ice_speed']:g}" for item in ordered)
+            raise InputError(f"--panels: no run at {speed:g} m/s (the runs are at {have} m/s)")
+        chosen.extend(m for m in match if m not in chosen)
+    return chosen
+
+
 def cmd_sweep(args, settings):
-    results = sorted((analyze(f, settings)[0] for f in args.files), key=lambda r: r["ice_speed"])
+    if args.panel_span is not None and args.panel_span <= 0:
+        raise InputError(f"--panel-span must be positive, got {args.panel_span:g}")
+    items = sorted((analyze(f, settings) for f in args.files), key=lambda item: item[0]["ice_speed"])
+    results = [r for r, _ in items]
+    chosen = panel_runs(items, args.panels)
     obj = {"runs": results}
     text = format_sweep(results)
     if args.plots:
         from . import plots
         obj["plots"] = plots.sweep(results, args.plots)
+        obj["plots"].append(plots.sweep_interaction(chosen, args.plots, args.panel_span))
+        obj["panel_runs"] = [r["file"] for r, _ in chosen]
         text += "\nplots: " + ", ".join(obj["plots"])
     _emit(args, text, obj)
     return 0

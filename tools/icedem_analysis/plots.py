@@ -6,6 +6,9 @@ One run:   <stem>_load_displacement.png  load and displacement histories
                                          displacement, relative velocity and
                                          bond failures per interval vs time
 Sweep:     sweep_loads.png, sweep_displacement.png   (paper's Fig. 13 a, b)
+           sweep_interaction.png         the paper's Fig. 14: F, D, v_rel and
+                                         N against time, one column per
+                                         chosen run (--panels)
 Compare:   compare_loads.png, compare_psd.png        (paper's Fig. 7 and 9)
 Axes in kN, mm, m/s, s, Hz.
 """
@@ -164,6 +167,39 @@ def sweep(results, outdir):
     fig.tight_layout()
     paths.append(_save(fig, outdir, "sweep_displacement.png"))
     return paths
+
+
+def sweep_interaction(items, outdir, span=None):
+    """Paper Fig. 14: one column per run (sorted by ice speed), rows ice load
+    F, displacement D, relative velocity v_rel and bond failures N per sample
+    interval against time, over the analysis window or its last `span`
+    seconds. items: list of (result, ctx)."""
+    items = sorted(items, key=lambda item: item[0]["ice_speed"])
+    fig, axes = plt.subplots(4, len(items), sharex="col", squeeze=False,
+                             figsize=(4.5 * len(items) + 1.0, 9))
+    for col, (result, ctx) in enumerate(items):
+        h, w = ctx.hist, ctx.window
+        t = w.take(h.time)
+        keep = t >= t[-1] - span if span else np.ones(t.size, dtype=bool)
+        rows = [(w.take(h.data["force_x"]) * KN, "F (kN)", "C0"),
+                (w.take(h.data["pile_x"]) * MM, "D (mm)", "C1"),
+                (w.take(h.data["relative_velocity"]), "v$_{rel}$ (m/s)", "C2"),
+                (w.take(h.data["bond_failures"]), f"N (per {h.dt:g} s)", "C3")]
+        for row, (values, label, color) in enumerate(rows):
+            ax = axes[row][col]
+            ax.plot(t[keep], values[keep], lw=0.6, color=color,
+                    drawstyle="steps-mid" if row == 3 else "default")
+            if row == 2:
+                ax.axhline(0.0, color="k", lw=0.5)
+            if col == 0:
+                ax.set_ylabel(label)
+            ax.grid(True, lw=0.3)
+        axes[0][col].set_title(f"V = {result['ice_speed']:.3g} m/s: {result['regime']}\n"
+                               f"(confidence {result['regime_confidence']})", fontsize=9)
+        axes[3][col].set_xlabel("time (s)")
+    fig.suptitle("ice load F, displacement D, relative velocity v$_{rel}$, bond failures N")
+    fig.tight_layout()
+    return _save(fig, outdir, "sweep_interaction.png")
 
 
 def compare(items, labels, outdir):
