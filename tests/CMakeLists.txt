@@ -10,10 +10,12 @@ target_compile_options(unit_tests PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FL
 target_compile_definitions(unit_tests PRIVATE ICEDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# Analysis tools (Python, Debian's numpy/scipy/matplotlib/h5py).
+# Analysis tools (Python, Debian's numpy/scipy/matplotlib/h5py). ICEDEM_BINARY:
+# test_icedem_histories.py runs a short case with the binary under test.
 add_test(NAME analysis_tools
          COMMAND ${ICEDEM_PYTHON} -m unittest discover -s ${CMAKE_SOURCE_DIR}/tests/analysis)
-set_tests_properties(analysis_tools PROPERTIES LABELS unit)
+set_tests_properties(analysis_tools PROPERTIES LABELS unit
+                     ENVIRONMENT "ICEDEM_BINARY=$<TARGET_FILE:icedem>;OMP_NUM_THREADS=1")
 
 # MPI tests: one binary registered at 1, 2 and 3 ranks.
 set(ICEDEM_MPIRUN ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG})

@@ -11,7 +11,9 @@ root_flags=()
 # --overwrite: running the main job again makes the demo anew.
 mpirun "${root_flags[@]}" --oversubscribe -np 2 build/icedem run inputs/demo.toml --out out/demo \
   --overwrite
-# 4 Welch segments: the demo's ~0.6 s steady stage must hold 2 pile periods per
-# segment (docs/analysis.md); the default 8 needs ~0.9 s.
-tools/icedem-analyze out/demo/history.h5 --segments 4 --plots out/demo/plots | tee out/demo/analysis.txt
+# Default options: the tool fits its Welch segments to the ~0.6 s steady stage
+# (2 pile periods each) and says so. Its verdict for this small sheet on a stiff
+# 10 Hz pile is intermittent_contact: a train of separate impacts with the pile
+# free about three quarters of the time, not steady crushing (docs/analysis.md 5).
+tools/icedem-analyze out/demo/history.h5 --plots out/demo/plots | tee out/demo/analysis.txt
 echo "history: out/demo/history.h5, plots: out/demo/plots/, analysis: out/demo/analysis.txt"

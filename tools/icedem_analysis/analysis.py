@@ -81,7 +81,7 @@ def _analyze(hist, s):
     failures = window.take(hist.data["bond_failures"])
     v_rel = window.take(hist.data["relative_velocity"])
 
-    touching = contact_mod.contact_evidence(window.take(hist.data["pile_contacts"]), fs)
+    touching = contact_mod.contact_evidence(window.take(hist.data["pile_contacts"]), force, fs)
     periods = window.duration * f_n if not fixed else None
     sustained = touching.share >= regime.SUSTAINED_CONTACT_SHARE
     if not fixed and sustained and periods < statistics.MIN_WINDOW_PERIODS:

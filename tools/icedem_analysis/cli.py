@@ -180,8 +180,9 @@ def format_text(r):
         lines.append(f"regime            {r['regime']} (ISO 19906 {r['regime_iso_term']}; paper: "
                      f"{r['regime_paper_term']})")
         lines.append(f"                  {r['regime_reason']}")
+        plain = ": no rule matched" if r["regime"] == regime.INDETERMINATE else ": no caveat"
         lines.append(f"confidence        {r['regime_confidence']}"
-                     + ("" if r["regime_caveats"] else ": no caveat"))
+                     + ("" if r["regime_caveats"] else plain))
         for caveat in r["regime_caveats"]:
             lines.append(f"  caveat: {caveat}")
     for c in e["checks"]:

@@ -2,12 +2,20 @@
 
 Does the ice crush against the pile all the time, or does it strike it in
 separate impacts with the pile free in between, or barely touch it? Read
-from /history/pile_contacts (particles touching the pile at the sample time).
+from /history/pile_contacts (particles touching the pile at the sample time)
+and /history/force_x: a sample is in contact when particles touch the pile
+and the load on it exceeds LOAD_FRACTION of the window's mean load, so that
+a few loose fragments resting on the pile after the ice has failed (a load of
+a per cent of the crushing load) do not count as the ice bearing on it.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
+
+#: a contact bears load above this fraction of the window's mean load; the
+#: same 1 % as the no-load time of the load statistics (statistics.GAP_FRACTION)
+LOAD_FRACTION = 0.01
 
 
 @dataclass
@@ -31,12 +39,14 @@ def _runs(mask):
     return edges[0::2], edges[1::2]
 
 
-def contact_evidence(pile_contacts, fs):
+def contact_evidence(pile_contacts, force, fs):
     """Contact share and episodes of the window. An episode is a run of
     consecutive samples with contact; a single free sample between two runs
     counts as a separation (samples are instantaneous, docs/output-format.md),
     so at 200 Hz two episodes are at least 5 ms apart."""
-    touching = np.asarray(pile_contacts) > 0
+    force = np.asarray(force, dtype=float)
+    level = LOAD_FRACTION * max(float(force.mean()), 0.0) if force.size else 0.0
+    touching = (np.asarray(pile_contacts) > 0) & (force > level)
     n = touching.size
     starts, stops = _runs(touching)
     free_starts, free_stops = _runs(~touching)

@@ -119,7 +119,7 @@ def interaction(ctx, result, outdir):
     axes[2].axhline(0.0, color="k", lw=0.5)
     axes[2].set_ylabel("v$_{rel}$ (m/s)")
     axes[3].plot(t, w.take(h.data["bond_failures"]), lw=0.6, color="C3", drawstyle="steps-mid")
-    axes[3].set_ylabel(f"N (per {h.dt:g} s)")
+    axes[3].set_ylabel(f"N (per {h.dt:.3g} s)")
     axes[3].set_xlabel("time (s)")
     for ax in axes:
         ax.grid(True, lw=0.3)
@@ -184,7 +184,7 @@ def sweep_interaction(items, outdir, span=None):
         rows = [(w.take(h.data["force_x"]) * KN, "F (kN)", "C0"),
                 (w.take(h.data["pile_x"]) * MM, "D (mm)", "C1"),
                 (w.take(h.data["relative_velocity"]), "v$_{rel}$ (m/s)", "C2"),
-                (w.take(h.data["bond_failures"]), f"N (per {h.dt:g} s)", "C3")]
+                (w.take(h.data["bond_failures"]), f"N (per {h.dt:.3g} s)", "C3")]
         for row, (values, label, color) in enumerate(rows):
             ax = axes[row][col]
             ax.plot(t[keep], values[keep], lw=0.6, color=color,

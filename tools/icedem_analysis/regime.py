@@ -41,6 +41,9 @@ NO_CONTACT_SHARE = 0.10
 #: the ice strikes it in separate impacts; ICR, FLI and CBR all describe
 #: ice crushing against the structure without pause
 SUSTAINED_CONTACT_SHARE = 0.5
+#: continuous brittle crushing keeps the ice bearing on the pile at least
+#: this share of the time; less is a caveat of the CBR verdict
+CONTINUOUS_CONTACT_SHARE = 0.9
 #: load periodic when its first autocorrelation peak is at least this high.
 #: A periodic load over >= 5 cycles gives r ~ 1 - T/N >= 0.8 (biased
 #: estimator); band-limited random crushing gives |r| < 0.2 after the
@@ -405,11 +408,16 @@ def _compliant(ev, checks, periodic, character):
     if icr is not None:
         icr.checks = checks
         return icr
-    if not periodic and (share is None or share < ICR_MIN_SHARE):
+    bursts = _saw_tooth_bursts(ev)
+    if not periodic and (share is None or share < ICR_MIN_SHARE) and not bursts:
         caveats = _window_caveats(ev, spectral=True)
         if share is not None and share >= FLI_MIN_SHARE:
             caveats.append((f"the pile moves with the ice {_pct(share)} of the time: more than random "
                             f"crushing, where the relative velocity stays near V", MINOR))
+        c = ev.contact
+        if c is not None and c.share < CONTINUOUS_CONTACT_SHARE:
+            caveats.append((f"the ice bears on the pile only {_pct(c.share)} of the window: random "
+                            "crushing with contact gaps rather than continuous", MINOR))
         if ev.load_period is not None and ev.load_acf >= PERIODIC_ACF * 0.8:
             caveats.append((f"load autocorrelation {ev.load_acf:.2f}, near the {PERIODIC_ACF} of a "
                             "periodic load", MINOR))
@@ -422,6 +430,8 @@ def _compliant(ev, checks, periodic, character):
         why.append("load and displacement frequencies not both in the lock-in band")
     if periodic and load_in_band and disp_in_band and not moving_fli:
         why.append("the pile does not move with the ice long enough for lock-in")
+    if bursts:
+        why.append(f"not random crushing either: the load drops {bursts}")
     if ev.segment_periods is not None and ev.segment_periods < 2.0:
         why.append(f"the Welch segments hold {ev.segment_periods:.3g} natural periods (< 2): the "
                    "displacement peak is not resolved")
@@ -429,6 +439,21 @@ def _compliant(ev, checks, periodic, character):
     what = "periodic load" if periodic else f"the pile moves with the ice {_pct(share)} of the time"
     return Verdict(INDETERMINATE, character, f"{what}, but neither the FLI nor the ICR rule holds ("
                    + "; ".join(why) + ")", checks)
+
+
+def _saw_tooth_bursts(ev):
+    """Evidence against continuous brittle crushing: saw-tooth drops with the
+    failures concentrated in them are the mechanism of intermittent crushing
+    (the ice fails in bursts after a slow build-up), not of continuous
+    crushing, where failures go on at a steady rate. Returns a description,
+    or None when the cycles do not show it."""
+    c = ev.cycles
+    if (c is None or c.count == 0 or c.shape_ratio < SAWTOOTH_RATIO or c.failure_ratio is None
+            or c.failure_ratio < FAILURE_BURST_RATIO):
+        return None
+    ratio = "all" if c.failure_ratio == float("inf") else f"{c.failure_ratio:.3g} x as many"
+    return (f"{c.count} time(s) in a saw-tooth (rising {c.shape_ratio:.3g} x as long as it drops) "
+            f"with {ratio} bond failures per second in the drops as elsewhere")
 
 
 def _icr(ev, share):

@@ -1,0 +1,149 @@
+"""Verdicts on histories written by icedem itself (docs/analysis.md section 7).
+
+The fixtures (tests/analysis/fixtures/*.h5, made by make_fixtures.sh from the
+cases beside them) are committed, so these tests check the analysis on what
+the binary wrote at the time, not the physics of today; the assertions are on
+what the records show beyond doubt (a pile free most of the time, a load that
+never drops, one failure burst), not on the decimals of a run. The untouched
+strip is run here with the binary under test (ICEDEM_BINARY, set by ctest).
+"""
+
+import os
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+import synthetic_history as syn
+from icedem_analysis import regime
+from icedem_analysis.analysis import analyze
+
+FIXTURES = os.path.join(syn.HERE, "fixtures")
+
+
+def fixture(name):
+    return analyze(os.path.join(FIXTURES, f"{name}.h5"))[0]
+
+
+class Demo(unittest.TestCase):
+    """inputs/demo.toml on 2 ranks: a small sheet on a stiff 10 Hz pile. The
+    old verdict was continuous brittle crushing; the pile is free three
+    quarters of the time, struck by separate impacts."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.result = fixture("demo")
+
+    def test_intermittent_contact(self):
+        self.assertEqual(self.result["regime"], regime.INTERMITTENT_CONTACT)
+        self.assertEqual(self.result["regime_confidence"], "high")
+
+    def test_contact_evidence(self):
+        # the ice bears on the pile 26 % of the window, in 17 impacts of ~9 ms, each
+        # shorter than the pile's period (0.1 s); far from both contact thresholds
+        c = self.result["evidence"]["contact"]
+        self.assertGreater(c["share"], regime.NO_CONTACT_SHARE * 1.5)
+        self.assertLess(c["share"], regime.SUSTAINED_CONTACT_SHARE * 0.7)
+        self.assertGreaterEqual(c["episodes"], 10)
+        self.assertLess(c["mean_episode_s"], 1.0 / self.result["pile_natural_frequency_hz"])
+        # and it agrees with the no-load time of the load statistics (same 1 % level)
+        self.assertAlmostEqual(c["free_share"], self.result["load_gap_share"], delta=0.01)
+
+    def test_default_options_adapt_the_segments(self):
+        # the 0.59 s steady stage holds 5.9 periods of the 10 Hz pile: 4 segments of 2
+        # periods instead of pwelch's 8 (demo.sh passed --segments 4 by hand before)
+        psd = self.result["psd"]
+        self.assertTrue(psd["segments_adapted"])
+        self.assertGreaterEqual(psd["segment_natural_periods"], 2.0)
+
+
+class FastStrip(unittest.TestCase):
+    """fast_strip.toml: the soft strip at 0.5 m/s: irregular crushing."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.result = fixture("fast_strip")
+
+    def test_random_crushing(self):
+        r = self.result
+        self.assertEqual(r["regime"], regime.CBR)
+        e = r["evidence"]
+        self.assertLess(e["moving_with_ice_share"], regime.ICR_MIN_SHARE)
+        self.assertLess(e["load_acf_peak"], regime.PERIODIC_ACF)
+        # six drops at irregular spacings (CV 1.0), as fast up as down
+        self.assertGreater(e["cycles"]["period_cv"], 2 * regime.REGULAR_CV)
+        self.assertLess(e["cycles"]["shape_ratio"], regime.SAWTOOTH_RATIO)
+
+    def test_low_confidence_for_a_short_gappy_record(self):
+        # 6 natural periods of window, the pile near the ice speed 6.5 % of the time,
+        # the ice bearing on it only 68 % of the time: several caveats, low
+        self.assertEqual(self.result["regime_confidence"], "low")
+        self.assertTrue(any("short window" in c for c in self.result["regime_caveats"]))
+
+
+class SlowStrip(unittest.TestCase):
+    """slow_strip.toml: the load builds up for ~4 s (8 natural periods), the ice
+    fails in a burst, the load drops to nothing and the pile rings free. A
+    saw-tooth event, but the soft ice compresses while the pile follows it at
+    ~80-90 % of the ice speed, so |v_rel| < 0.1 V only 10 % of the time."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.result = fixture("slow_strip")
+
+    def test_not_called_random_crushing(self):
+        # continuous brittle crushing was the verdict before the burst rule
+        r = self.result
+        self.assertEqual(r["regime"], regime.INDETERMINATE)
+        self.assertIn("not random crushing", r["regime_reason"])
+
+    def test_one_failure_burst_after_a_long_rise(self):
+        c = self.result["evidence"]["cycles"]
+        self.assertEqual(c["count"], 1)
+        # half the window's failures fall in the drop, 4 % of its time: 29 x the rate
+        self.assertGreater(c["failure_rate_ratio_drops"], 5 * regime.FAILURE_BURST_RATIO)
+        # the rise (cut by the window start) lasted 4 s = 8 natural periods
+        self.assertGreater(c["longest_rise_s"] * self.result["pile_natural_frequency_hz"], 4.0)
+        self.assertGreater(c["shape_ratio"], 2 * regime.SAWTOOTH_RATIO)
+
+
+class LoadingStrip(unittest.TestCase):
+    """loading_strip.toml: 10 s of load building up with the pile carried by
+    the ice and no failure burst: the tool says so rather than guess."""
+
+    def test_indeterminate_without_a_drop(self):
+        r = fixture("loading_strip")
+        self.assertEqual(r["regime"], regime.INDETERMINATE)
+        self.assertIn("no load drop", r["regime_reason"])
+        self.assertEqual(r["evidence"]["cycles"]["count"], 0)
+        # the pile moves with the ice 70 % of the window
+        self.assertGreater(r["evidence"]["moving_with_ice_share"], 0.5)
+
+
+def _binary():
+    path = os.environ.get("ICEDEM_BINARY") or os.path.join(syn.REPO, "build", "icedem")
+    return path if os.access(path, os.X_OK) else None
+
+
+@unittest.skipUnless(_binary(), "no icedem binary (ctest sets ICEDEM_BINARY)")
+class UntouchedStripFromTheBinary(unittest.TestCase):
+    """untouched_strip.toml run now: 1.5 s, the ice 2 m from the pile."""
+
+    def test_no_interaction(self):
+        out = tempfile.mkdtemp(prefix="icedem-analysis-")
+        try:
+            proc = subprocess.run([_binary(), "run", os.path.join(FIXTURES, "untouched_strip.toml"),
+                                   "--out", out, "--overwrite", "--quiet"], capture_output=True,
+                                  text=True, timeout=300, env=dict(os.environ, OMP_NUM_THREADS="1"))
+            self.assertEqual(proc.returncode, 0, proc.stderr)
+            r, _ = analyze(os.path.join(out, "history.h5"))
+        finally:
+            shutil.rmtree(out, ignore_errors=True)
+        self.assertEqual(r["regime"], regime.NO_INTERACTION)
+        self.assertEqual(r["regime_confidence"], "high")
+        self.assertEqual(r["evidence"]["contact"]["share"], 0.0)
+        self.assertEqual(r["load_max"], 0.0)
+
+
+if __name__ == "__main__":
+    unittest.main()
