@@ -77,7 +77,12 @@ class BadInput(unittest.TestCase):
         # the fallback window from the first contact holds 1.5 periods of the 1 Hz pile,
         # fewer than the 2 any vibration regime needs: refused, naming the length needed
         path = syn.intermittent_crushing(f"{self.tmp}/short.h5", duration=2.5)
-        self.assertBadInput(run_tool(path), "too short for a vibration regime", "1.5 natural periods",
+        self.assertBadInput(run_tool(path), "too short for a vibration regime",
+                            "still on it when the record ends 1.5 s later", "2 natural periods (2 s)")
+        # the same length chosen by hand in a long record: refused the same way
+        path = syn.intermittent_crushing(f"{self.tmp}/long.h5", duration=20.0)
+        self.assertBadInput(run_tool(path, "--from", "10", "--to", "11.5"),
+                            "too short for a vibration regime", "holds 1.5 natural periods",
                             "at least 2 (2 s)")
 
     def test_record_too_short_for_spectrum(self):

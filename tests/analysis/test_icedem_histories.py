@@ -70,9 +70,11 @@ class FastStrip(unittest.TestCase):
         e = r["evidence"]
         self.assertLess(e["moving_with_ice_share"], regime.ICR_MIN_SHARE)
         self.assertLess(e["load_acf_peak"], regime.PERIODIC_ACF)
-        # six drops at irregular spacings (CV 1.0), as fast up as down
-        self.assertGreater(e["cycles"]["period_cv"], 2 * regime.REGULAR_CV)
-        self.assertLess(e["cycles"]["shape_ratio"], regime.SAWTOOTH_RATIO)
+        # drops at irregular spacings (CV ~0.5), less than a natural period apart:
+        # saw-teeth with their failures, but too short to be a quasi-static build-up
+        c = e["cycles"]
+        self.assertGreater(c["period_cv"], regime.REGULAR_CV)
+        self.assertLess(c["period_natural_periods"], 1.0 / regime.ICR_MAX_RATIO)
 
     def test_low_confidence_for_a_short_gappy_record(self):
         # 6 natural periods of window, the pile near the ice speed 6.5 % of the time,
@@ -107,8 +109,37 @@ class SlowStrip(unittest.TestCase):
         self.assertGreater(c["shape_ratio"], 2 * regime.SAWTOOTH_RATIO)
 
 
+class StiffStrip(unittest.TestCase):
+    """stiff_strip.toml: the load builds up for 3.5 s (7 natural periods) with
+    the pile carried by the ice, then one failure burst and a sudden drop;
+    afterwards the strip no longer bears on the pile. The first cycle of
+    intermittent crushing, and only one: ICR with low confidence."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.result = fixture("stiff_strip")
+
+    def test_one_cycle_of_intermittent_crushing(self):
+        r = self.result
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertEqual(r["regime_confidence"], "low")
+        self.assertTrue(any("one load cycle" in c for c in r["regime_caveats"]))
+
+    def test_the_evidence_that_decides(self):
+        e = self.result["evidence"]
+        c = e["cycles"]
+        self.assertEqual(c["count"], 1)
+        # carried by the ice through most of the rise (the build-up is quasi-static)
+        self.assertGreater(c["moving_with_ice_in_rises"], 0.75)
+        self.assertGreater(e["moving_with_ice_share"], regime.ICR_MIN_SHARE)
+        # a rise of several natural periods, a drop much faster, the failures in it
+        self.assertGreater(c["longest_rise_s"] * self.result["pile_natural_frequency_hz"], 4.0)
+        self.assertGreater(c["shape_ratio"], 2 * regime.SAWTOOTH_RATIO)
+        self.assertGreater(c["failure_rate_ratio_drops"], 5 * regime.FAILURE_BURST_RATIO)
+
+
 class LoadingStrip(unittest.TestCase):
-    """loading_strip.toml: 10 s of load building up with the pile carried by
+    """loading_strip.toml: 6 s of load building up with the pile carried by
     the ice and no failure burst: the tool says so rather than guess."""
 
     def test_indeterminate_without_a_drop(self):

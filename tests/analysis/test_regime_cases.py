@@ -10,6 +10,7 @@ import unittest
 import synthetic_history as syn
 from icedem_analysis import regime
 from icedem_analysis.analysis import Settings, analyze
+from icedem_analysis.errors import InputError
 from icedem_analysis.spectra import WelchOptions
 
 #: the wind turbine's natural frequency (inputs/wind_turbine.toml)
@@ -51,13 +52,15 @@ class TwoLongSawToothCycles(_Files):
 
     def test_two_cycles_and_their_period(self):
         # window 13.6 .. 40 s holds the drops at 3 + 0.85 * 18 = 18.3 s and 36.3 s;
-        # the zigzag times them on the low-passed load (zero-phase, so no lag) to a
-        # few samples: period within 0.1 s (0.6 %)
+        # the zigzag times them on the load low-passed at 2 f_n (zero-phase: no lag,
+        # but the corner of the saw-tooth is rounded over ~1 / (2 pi 0.56 Hz) =
+        # 0.28 s, moving the peak that much earlier): peaks within 0.5 s, and the
+        # period, where the rounding cancels, within 0.1 s (0.6 %)
         c = self.result["evidence"]["cycles"]
         self.assertEqual(c["count"], 2)
         self.assertAlmostEqual(c["period_s"], self.PERIOD, delta=0.1)
         for t, expected in zip(c["peak_times_s"], (18.3, 36.3)):
-            self.assertAlmostEqual(t, expected, delta=0.15)
+            self.assertAlmostEqual(t, expected, delta=0.5)
 
     def test_saw_tooth_and_failure_burst(self):
         # the complete rise: 10 -> 90 % of 15.3 s = 12.24 s; the drop 90 -> 10 % of
@@ -110,14 +113,24 @@ class UntouchedPile(_Files):
         self.assertAlmostEqual(r["window"]["t_start"], 0.99, delta=syn.DT)
 
     def test_barely_touched(self):
-        # one 0.3 s touch at 15 s of a 20 s record: the window starts at the touch
-        # (the steady stage would begin after the record), contact 0.3 / 5 = 6 %:
-        # below the 10 % of "barely touched"
+        # one 0.3 s touch at 15 s of a 20 s record: from the touch to the end is 5 s,
+        # 1.4 natural periods, too short for a window; the window runs from the ramp
+        # end (0.99 s) instead, contact 0.3 / 19.01 s = 1.6 %: barely touched
         r, _ = analyze(syn.untouched_pile(f"{self.tmp}/touch.h5", touch=(15.0, 15.3)))
         self.assertEqual(r["regime"], regime.NO_INTERACTION)
-        self.assertAlmostEqual(r["evidence"]["contact"]["share"], 0.06, delta=0.002)
+        self.assertAlmostEqual(r["evidence"]["contact"]["share"], 0.3 / 19.01, delta=0.001)
         self.assertEqual(r["evidence"]["contact"]["episodes"], 1)
-        self.assertIsNotNone(r["window"]["shortened"])
+        self.assertIn("reaches the pile only", r["window"]["shortened"])
+        self.assertEqual(r["regime_confidence"], "low")     # two minor caveats
+
+    def test_interaction_that_has_only_begun_is_refused(self):
+        # contact from 17 s to the end (20 s): 3 s = 0.85 natural periods of
+        # interaction, still going on: nothing to judge yet (exit code 2 on the
+        # command line, test_bad_input checks the form of such messages)
+        path = syn.untouched_pile(f"{self.tmp}/late.h5", touch=(17.0, 20.1))
+        with self.assertRaises(InputError) as caught:
+            analyze(path)
+        self.assertIn("still on it when the record ends", str(caught.exception))
 
 
 class TrainOfImpacts(_Files):

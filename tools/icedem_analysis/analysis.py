@@ -110,8 +110,9 @@ def _analyze(hist, s):
     load_acf = spectra.first_acf_peak(smooth, fs)
     disp_acf = spectra.first_acf_peak(disp, fs) if not fixed else spectra.AcfPeak(None, 0.0)
     threshold = s.moving_fraction * a["ice_speed"] if a["ice_speed"] > 0 else None
-    load_cycles = None if fixed else cycles_mod.load_cycles(smooth, failures, v_rel, fs, threshold,
-                                                                window.t_start)
+    load_cycles = None if fixed else cycles_mod.load_cycles(
+        spectra.lowpass(force, fs, cycles_mod.CYCLE_LOWPASS * f_n), failures, v_rel, fs,
+        threshold, window.t_start)
     evidence = regime.Evidence(
         fixed=fixed, natural_frequency=f_n, ice_speed=a["ice_speed"],
         dominant_frequency=f_dom, bin_width=dominant_psd.bin_width,

@@ -7,8 +7,8 @@ drops, how long the rise takes against the drop (a saw-tooth rises slowly and
 drops suddenly), whether the bond failures burst in the drops, and whether
 the pile moves with the ice while the load builds up.
 
-Cycles are the swings of the load (low-passed at 5 f_n, as for the
-autocorrelation) of at least CYCLE_SWING of its range, found by a zigzag
+Cycles are the swings of the load (low-passed at CYCLE_LOWPASS f_n) of at
+least CYCLE_SWING of its range, found by a zigzag
 (alternating extremes, each swing at least that large): it needs no
 assumption on the number of cycles in the window.
 """
@@ -30,6 +30,13 @@ LOW_LEVEL, HIGH_LEVEL = 0.1, 0.9
 #: the range of the low-passed load is taken between these percentiles, so
 #: that a single spike does not set it
 RANGE_PERCENTILES = (1.0, 99.0)
+#: the load is low-passed at this many natural frequencies (zero-phase
+#: Butterworth, as for the autocorrelation) before its cycles are read: the
+#: regimes are about the load on the time scale the pile answers, and the
+#: spikes of a collapsing contact within a failure (a whole swing up and
+#: down in a fraction of a period) are not loading phases. A saw-tooth drop
+#: then takes at least ~1/(4 f_n), still well under an ICR rise (> 1.25/f_n).
+CYCLE_LOWPASS = 2.0
 
 
 @dataclass
@@ -112,10 +119,11 @@ def _level_times(x, a, b, low, high, rising):
 
 
 def load_cycles(smooth, failures, v_rel, fs, moving_threshold=None, t0=0.0):
-    """Cycles of the low-passed load `smooth`, with the failures per sample
-    and the relative velocity of the same window. moving_threshold: |v_rel|
-    below it counts as moving with the ice (None: not evaluated); t0: time
-    of the window's first sample (peak times are given in record time)."""
+    """Cycles of the low-passed load `smooth` (CYCLE_LOWPASS natural
+    frequencies in the analysis), with the failures per sample and the
+    relative velocity of the same window. moving_threshold: |v_rel| below it
+    counts as moving with the ice (None: not evaluated); t0: time of the
+    window's first sample (peak times are given in record time)."""
     x = np.asarray(smooth, dtype=float)
     lo, hi = np.percentile(x, RANGE_PERCENTILES) if x.size else (0.0, 0.0)
     result = Cycles(swing=float(CYCLE_SWING * (hi - lo)))

@@ -51,7 +51,8 @@ CONTINUOUS_CONTACT_SHARE = 0.9
 PERIODIC_ACF = 0.5
 #: load cycles (cycles.py) are regular when at least this many drops are
 #: spaced with a coefficient of variation up to REGULAR_CV: the spacings of
-#: the largest excursions of a random load scatter by ~50 %
+#: the largest excursions of a random load scatter by ~50 % (evidence and an
+#: ICR caveat only; periodicity is the autocorrelation's)
 REGULAR_MIN_DROPS = 3
 REGULAR_CV = 0.25
 #: lock-in band of the load/response frequency relative to f_n. FLI locks
@@ -174,23 +175,19 @@ class Evidence:
 
     @property
     def load_periodic(self):
-        return (self.load_period is not None and self.load_acf >= PERIODIC_ACF) or self.regular_cycles
+        """By the autocorrelation only: three or four drops spaced evenly by
+        chance are common in a random load low-passed near f_n, so regular
+        cycles are evidence, not proof, of periodicity."""
+        return self.load_period is not None and self.load_acf >= PERIODIC_ACF
 
     @property
     def load_frequency(self):
-        """Frequency of the periodic load: the autocorrelation's where it is
-        periodic, else that of regular cycles; None for a random load."""
-        if self.load_period is not None and self.load_acf >= PERIODIC_ACF:
-            return self.acf_frequency
-        if self.regular_cycles:
-            return 1.0 / self.cycles.period
-        return None
+        """Frequency of the periodic load; None for a random load."""
+        return self.acf_frequency if self.load_periodic else None
 
     @property
     def load_frequency_source(self):
-        if self.load_period is not None and self.load_acf >= PERIODIC_ACF:
-            return "autocorrelation"
-        return "load cycles" if self.regular_cycles else None
+        return "autocorrelation" if self.load_periodic else None
 
 
 @dataclass
@@ -260,7 +257,7 @@ def _cycle_checks(ev):
     f_n = ev.natural_frequency
     if c.count == 0:
         return [("load cycles", f"no load drop of at least {c.swing / 1e3:.4g} kN (40 % of the "
-                 "load range) in the window", "no cycle", "zigzag of the load low-passed at 5 f_n")]
+                 "load range) in the window", "no cycle", "zigzag of the load low-passed at 2 f_n")]
     if c.period is not None:
         period = (f"period {_fmt(c.period)} s = {c.period * f_n:.3g} natural periods"
                   + (f", spacing CV {_fmt(c.period_cv, '.2f')}" if c.period_cv is not None else ""))
@@ -323,6 +320,8 @@ def classify(ev):
         caveats = []
         if c.share > 0:
             caveats.append((f"the ice touches the pile {_pct(c.share)} of the window", MINOR))
+        if ev.window_note:
+            caveats.append((ev.window_note, MINOR))
         what = ("the ice never touches the pile in the window" if not c.touched else
                 f"the ice touches the pile only {_pct(c.share)} of the window ({c.episodes} contact "
                 f"episode(s))")
@@ -442,18 +441,24 @@ def _compliant(ev, checks, periodic, character):
 
 
 def _saw_tooth_bursts(ev):
-    """Evidence against continuous brittle crushing: saw-tooth drops with the
-    failures concentrated in them are the mechanism of intermittent crushing
-    (the ice fails in bursts after a slow build-up), not of continuous
-    crushing, where failures go on at a steady rate. Returns a description,
-    or None when the cycles do not show it."""
+    """Evidence against continuous brittle crushing: a slow build-up of the
+    load over more than 1.25 natural periods (the ICR cycle bound), then a
+    sudden drop with the failures concentrated in it, is the mechanism of
+    intermittent crushing, the ice failing in bursts after a quasi-static
+    loading. (Every load drop of crushing ice is a failure event, so drops
+    shorter than that, with their failures, are what random crushing is made
+    of.) Returns a description, or None when the cycles do not show it."""
     c = ev.cycles
     if (c is None or c.count == 0 or c.shape_ratio < SAWTOOTH_RATIO or c.failure_ratio is None
             or c.failure_ratio < FAILURE_BURST_RATIO):
         return None
+    period = c.period if c.period is not None else c.longest_rise
+    if period * ev.natural_frequency < 1.0 / ICR_MAX_RATIO:
+        return None
     ratio = "all" if c.failure_ratio == float("inf") else f"{c.failure_ratio:.3g} x as many"
-    return (f"{c.count} time(s) in a saw-tooth (rising {c.shape_ratio:.3g} x as long as it drops) "
-            f"with {ratio} bond failures per second in the drops as elsewhere")
+    return (f"{c.count} time(s) in a saw-tooth (rising {c.shape_ratio:.3g} x as long as it drops, "
+            f"over {period * ev.natural_frequency:.3g} natural periods) with {ratio} bond failures "
+            f"per second in the drops as elsewhere")
 
 
 def _icr(ev, share):
@@ -495,6 +500,10 @@ def _icr(ev, share):
                         f"{c.shape_ratio:.3g})", MINOR))
     if c.failure_ratio is None or c.failure_ratio < FAILURE_BURST_RATIO:
         caveats.append(("the bond failures are not concentrated in the load drops", MINOR))
+    touching = ev.contact
+    if touching is not None and touching.share < CONTINUOUS_CONTACT_SHARE:
+        caveats.append((f"the ice bears on the pile only {_pct(touching.share)} of the window",
+                        MINOR))
     if c.moving_in_rises is not None and c.moving_in_rises < MOVING_IN_RISES:
         caveats.append((f"the pile moves with the ice only {_pct(c.moving_in_rises)} of the rise time",
                         MINOR))
@@ -505,5 +514,7 @@ def _icr(ev, share):
              c.failure_ratio >= FAILURE_BURST_RATIO else "")
     return Verdict(ICR, "periodic saw-tooth" if c.count >= 2 else "saw-tooth",
                    f"saw-tooth load ({cycle}, rising {c.shape_ratio:.3g} x as long as it drops), the "
-                   f"pile moving with the ice {_pct(share)} of the time while the load builds up"
-                   f"{burst}: intermittent crushing", [], caveats), []
+                   f"pile moving with the ice {_pct(share)} of the window"
+                   + (f" and {_pct(c.moving_in_rises)} of the rise time" if c.moving_in_rises
+                      is not None else "")
+                   + f"{burst}: intermittent crushing", [], caveats), []

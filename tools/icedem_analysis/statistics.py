@@ -127,8 +127,11 @@ def analysis_window(hist, t_from=None, t_to=None, settle=None):
     the steady stage (steady_start); where that leaves fewer than
     MIN_WINDOW_PERIODS natural periods, the first contact after the ramp
     (the start-up then lies in the window, Window.shortened says so); where
-    the ice never touches the pile (or only in the last sample), the end of
-    the ramp, so that an untouched pile is still analysed."""
+    the ice never touches the pile, or touches it so briefly and late that
+    even that window is shorter, the end of the ramp, so that the pile is
+    still analysed (and found barely touched). A contact that begins less than
+    MIN_WINDOW_PERIODS before the end and lasts to it is refused: the
+    interaction has only begun."""
     t = hist.time
     events = {}
     automatic = t_from is None
@@ -160,11 +163,24 @@ def analysis_window(hist, t_from=None, t_to=None, settle=None):
                         f"{events['t_contact']:.3f} s, ramp end {events['t_ramp']:.3f} s), no "
                         f"settling")
                 i0, i1 = _indices(hist, t_start, t_end)
-                if i1 - i0 < 2:
+                late = _periods(hist, t_end - t_start)
+                if i1 - i0 < 2 or (late is not None and late < MIN_WINDOW_PERIODS):
+                    if hist.data["pile_contacts"][-1] > 0 and late is not None:
+                        # the interaction has only begun when the record ends
+                        raise InputError(
+                            f"{hist.path}: record too short for a vibration regime: the ice reaches "
+                            f"the pile at {events['t_contact']:.3f} s and is still on it when the "
+                            f"record ends {t_end - t_start:.3g} s later, fewer than "
+                            f"{MIN_WINDOW_PERIODS:g} natural periods "
+                            f"({MIN_WINDOW_PERIODS / hist.attrs['pile_natural_frequency_hz']:.3g} s); "
+                            f"run longer or give --from/--to")
+                    shortened = (f"the ice reaches the pile only {t_end - t_start:.3g} s before the end "
+                                 f"of the record (first contact {events['t_contact']:.3f} s), too late "
+                                 f"for {MIN_WINDOW_PERIODS:g} natural periods of interaction; the "
+                                 f"window runs from the ramp end")
                     t_start = events["t_ramp"]
-                    shortened = ("the ice touches the pile only at the end of the record; the window "
-                                 "runs from the ramp end")
-                    rule = f"automatic: contact only at the end of the record, from the ramp end {t_start:.3f} s"
+                    rule = (f"automatic: contact only near the end of the record, from the ramp end "
+                            f"{t_start:.3f} s")
     else:
         t_start = float(t_from)
         rule = "--from"
