@@ -40,7 +40,8 @@ def _common_options():
                    help="settling time added to the automatic start, s "
                         "(default: 3 natural periods, 0 for a fixed pile)")
     s = p.add_argument_group("Welch spectrum (defaults: MATLAB pwelch)")
-    s.add_argument("--segments", type=int, default=8, help="number of segments (default 8)")
+    s.add_argument("--segments", type=int, help="number of segments (default 8, fewer where the "
+                   "record is too short for 8 that each hold 2 natural periods)")
     s.add_argument("--overlap", type=float, default=0.5, help="overlap fraction (default 0.5)")
     s.add_argument("--window", default="hamming",
                    help="window name for scipy.signal.get_window, symmetric (default hamming)")
@@ -85,6 +86,12 @@ def build_parser():
                          "paper's 'random' / 'self-excited')")
     ps = sub.add_parser("sweep", parents=[common], help="ice-speed sweep summary (paper Fig. 13)")
     ps.add_argument("files", nargs="+", help="history files of the runs")
+    ps.add_argument("--panels", metavar="V1,V2,...",
+                    help="ice speeds (m/s) of the runs drawn in sweep_interaction.png, the paper's "
+                         "Fig. 14 (default: the slowest and the fastest run)")
+    ps.add_argument("--panel-span", type=float, metavar="S",
+                    help="draw the last S seconds of each window in sweep_interaction.png "
+                         "(default: the whole window)")
     pc = sub.add_parser("compare", parents=[common],
                         help="failure-model comparison (paper Fig. 7 and 9)")
     pc.add_argument("files", nargs="+", help="two or more history files")
@@ -163,12 +170,21 @@ def format_text(r):
         f"({p['nperseg'] * r['sample_interval']:.4g} s), overlap {p['noverlap']}, {p['window']}, "
         f"nfft {p['nfft']}, detrend {p['detrend']}; peak {_f(p['peak_frequency_hz'], 1, '.4g', 'Hz')}",
     ]
+    if p.get("segments_note"):
+        lines.append(f"                  {p['segments_note']}")
+    if w.get("shortened"):
+        lines.append(f"window note       {w['shortened']}")
     if r["regime"] == regime.NOT_APPLICABLE:
         lines.append(f"regime            none: {r['regime_note']}")
     else:
         lines.append(f"regime            {r['regime']} (ISO 19906 {r['regime_iso_term']}; paper: "
                      f"{r['regime_paper_term']})")
         lines.append(f"                  {r['regime_reason']}")
+        plain = ": no rule matched" if r["regime"] == regime.INDETERMINATE else ": no caveat"
+        lines.append(f"confidence        {r['regime_confidence']}"
+                     + ("" if r["regime_caveats"] else plain))
+        for caveat in r["regime_caveats"]:
+            lines.append(f"  caveat: {caveat}")
     for c in e["checks"]:
         lines.append(f"  evidence: {c['name']}: {c['value']} -> {c['outcome']} ({c['rule']})")
     return "\n".join(lines)
@@ -182,9 +198,9 @@ def _table(headers, rows):
 
 
 def format_sweep(results):
-    headers = ["V (m/s)", "regime", "peak max (kN)", "peak mean (kN)", "mean (kN)",
+    headers = ["V (m/s)", "regime", "confidence", "peak max (kN)", "peak mean (kN)", "mean (kN)",
                "mean disp (mm)", "amplitude (mm)", "f_dom (Hz)", "failures/s", "file"]
-    rows = [[f"{r['ice_speed']:.4g}", r["regime"], _f(r["peak_load_max"], 1e-3),
+    rows = [[f"{r['ice_speed']:.4g}", r["regime"], r["regime_confidence"], _f(r["peak_load_max"], 1e-3),
              _f(r["peak_load_mean"], 1e-3), _f(r["load_mean"], 1e-3),
              _f(r["mean_displacement"], 1e3), _f(r["amplitude"], 1e3),
              _f(r["dominant_frequency_hz"]), _f(r["bond_failure_rate"]), r["file"]]
@@ -222,8 +238,9 @@ def cmd_analyze(args, settings):
         wanted = regime.accepted_regimes(args.expect)
         if not wanted:
             raise InputError(f"--expect: unknown regime '{args.expect}' (continuous_brittle_crushing, "
-                             f"intermittent_crushing, frequency_lock_in, not_applicable, or "
-                             f"CBR/ICR/FLI, random, self-excited)")
+                             f"intermittent_crushing, frequency_lock_in, no_interaction, "
+                             f"intermittent_contact, not_applicable, or CBR/ICR/FLI, random, "
+                             f"self-excited)")
     result, ctx = analyze(args.file, settings)
     if args.plots:
         from . import plots
@@ -238,13 +255,41 @@ def cmd_analyze(args, settings):
     return 0
 
 
+def panel_runs(items, panels):
+    """The (result, ctx) pairs drawn in the Fig. 14 panel: those whose ice
+    speed matches one of `panels` (comma-separated m/s, 0.1 % tolerance), or
+    the slowest and the fastest run."""
+    ordered = sorted(items, key=lambda item: item[0]["ice_speed"])
+    if not panels:
+        return [ordered[0]] if len(ordered) == 1 else [ordered[0], ordered[-1]]
+    chosen = []
+    for text in panels.split(","):
+        try:
+            speed = float(text)
+        except ValueError:
+            raise InputError(f"--panels takes ice speeds in m/s separated by commas, got "
+                             f"'{text}'") from None
+        match = [item for item in ordered if abs(item[0]["ice_speed"] - speed) <= 1e-3 * speed]
+        if not match:
+            have = ", ".join(f"{item[0]['ice_speed']:g}" for item in ordered)
+            raise InputError(f"--panels: no run at {speed:g} m/s (the runs are at {have} m/s)")
+        chosen.extend(m for m in match if m not in chosen)
+    return chosen
+
+
 def cmd_sweep(args, settings):
-    results = sorted((analyze(f, settings)[0] for f in args.files), key=lambda r: r["ice_speed"])
+    if args.panel_span is not None and args.panel_span <= 0:
+        raise InputError(f"--panel-span must be positive, got {args.panel_span:g}")
+    items = sorted((analyze(f, settings) for f in args.files), key=lambda item: item[0]["ice_speed"])
+    results = [r for r, _ in items]
+    chosen = panel_runs(items, args.panels)
     obj = {"runs": results}
     text = format_sweep(results)
     if args.plots:
         from . import plots
         obj["plots"] = plots.sweep(results, args.plots)
+        obj["plots"].append(plots.sweep_interaction(chosen, args.plots, args.panel_span))
+        obj["panel_runs"] = [r["file"] for r, _ in chosen]
         text += "\nplots: " + ", ".join(obj["plots"])
     _emit(args, text, obj)
     return 0
