@@ -222,6 +222,11 @@ const KeyDesc kKeys[] = {
   {"output", "checkpoint_keep", Kind::Int, Rule::AtLeast1, "a number of checkpoints", "",
    "checkpoints kept on disk (older ones deleted)", "the newest and one spare",
    ICEDEM_FIELD(output.checkpoint_keep)},
+  {"output", "checkpoint_at_end", Kind::Bool, Rule::Any, "a boolean", "",
+   "a last checkpoint when a run that writes checkpoints reaches its end time (to extend it "
+   "later with --end-time); false: none",
+   "extending a run is common; the jobs/ templates turn it off",
+   ICEDEM_FIELD(output.checkpoint_at_end)},
   {"output", "progress_seconds", Kind::Real, Rule::Positive, "an interval", "s",
    "wall-clock seconds between progress lines", "convenience",
    ICEDEM_FIELD(output.progress_seconds)},

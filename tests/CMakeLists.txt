@@ -103,6 +103,8 @@ add_test(NAME mpi_restart_sigterm_np1 COMMAND ${ICEDEM_CKPT_DRIVER} signal 1 TER
 add_test(NAME mpi_restart_sigusr1_np2 COMMAND ${ICEDEM_CKPT_DRIVER} signal 2 USR1)
 add_test(NAME mpi_checkpoint_refusals_np1 COMMAND ${ICEDEM_CKPT_DRIVER} refusals 1)
 add_test(NAME mpi_checkpoint_refusals_np2 COMMAND ${ICEDEM_CKPT_DRIVER} refusals 2)
+add_test(NAME mpi_no_final_checkpoint COMMAND ${ICEDEM_CKPT_DRIVER} no_final_checkpoint)
+set_tests_properties(mpi_no_final_checkpoint PROPERTIES LABELS "mpi;regression" PROCESSORS 1 TIMEOUT 300)
 add_test(NAME mpi_snapshot_np1 COMMAND ${ICEDEM_CKPT_DRIVER} snapshots 1)
 add_test(NAME mpi_snapshot_np2 COMMAND ${ICEDEM_CKPT_DRIVER} snapshots 2)
 set_tests_properties(mpi_checkpoint_sigkill mpi_restart_sigterm_np1 mpi_snapshot_np1

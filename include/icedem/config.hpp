@@ -108,6 +108,7 @@ struct OutputConfig {
   int64_t checkpoint_steps = 0;     ///< output.checkpoint_steps; 0: none by steps
   double checkpoint_minutes = 0.0;  ///< output.checkpoint_minutes [wall min]; 0: none
   int checkpoint_keep = 2;          ///< output.checkpoint_keep
+  bool checkpoint_at_end = true;    ///< output.checkpoint_at_end: a last one when the run ends
   double progress_seconds = 10.0;   ///< output.progress_seconds [wall s] between progress lines
 };
 

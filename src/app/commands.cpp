@@ -80,6 +80,7 @@ class OutputControl {
     const OutputConfig& oc = sim.config().output;
     m_ckpt_steps = oc.checkpoint_steps;
     m_ckpt_seconds = oc.checkpoint_minutes * 60.0;
+    m_ckpt_at_end = oc.checkpoint_at_end;
     // Always a writer: a signal must be able to leave a checkpoint.
     m_ckpt = std::make_unique<CheckpointWriter>(out_dir + "/checkpoints", oc.checkpoint_keep,
                                                 m_comm, sim.stepIndex());
@@ -124,9 +125,10 @@ class OutputControl {
     return true;
   }
 
-  /// After the run: a last checkpoint at the end, if the case writes any.
+  /// After the run: a last checkpoint at the end, if the case writes any and
+  /// output.checkpoint_at_end asks for it.
   void finish(Simulation& sim) {
-    if (!m_stopped && (m_ckpt_steps > 0 || m_ckpt_seconds > 0.0) &&
+    if (!m_stopped && m_ckpt_at_end && (m_ckpt_steps > 0 || m_ckpt_seconds > 0.0) &&
         sim.stepIndex() >= sim.model().steps)
       checkpoint(sim);
     if (!m_quiet && m_comm.isRoot() && (m_ckpt->written() > 0 || (m_snap && m_snap->written() > 0)))
@@ -162,6 +164,7 @@ class OutputControl {
   double m_wall_start, m_wall_last = 0.0;  ///< [s]; m_wall_last agreed over the ranks
   int64_t m_ckpt_steps = 0;
   double m_ckpt_seconds = 0.0;
+  bool m_ckpt_at_end = true;
   bool m_stopped = false;
   std::unique_ptr<CheckpointWriter> m_ckpt;
   std::unique_ptr<SnapshotWriter> m_snap;

@@ -17,6 +17,8 @@ checks its files with h5py / h5diff / xml.etree:
                                  the restart continues history and snapshots
                                  exactly
   refusals NP                    unusable checkpoints: exit code 2, one line
+  no_final_checkpoint            output.checkpoint_at_end = false: the periodic
+                                 checkpoints only, none at the end
   snapshots NP                   snapshot files and the XDMF index, read back
 
 Needs Debian's /usr/bin/python3 (h5py) and h5diff (hdf5-tools).
@@ -355,6 +357,22 @@ def scenario_refusals(np_):
           "--overwrite replaces only the run's results")
 
 
+def scenario_no_final_checkpoint():
+    """The jobs/ templates turn the end-of-run checkpoint off (a Bohai one is
+    1.2 GB): the periodic ones stay, the last step gets none."""
+    w = fresh("no_final_checkpoint")
+    steps = info()["steps"]
+    every = steps // 3 + 1  # two periodic checkpoints, neither on the last step
+    run(None, ["run", ARGS.case, "--out", w, "--quiet", "--set", "output.checkpoint_steps=%d" % every,
+               "--set", "output.checkpoint_keep=5", "--set", "output.checkpoint_at_end=false"])
+    got = [os.path.basename(c) for c in checkpoints(w)]
+    want = ["ckpt_%012d.h5" % (k * every) for k in (1, 2)]
+    if got != want:
+        fail("checkpoints %s, expected the periodic ones only %s (the run has %d steps)"
+             % (got, want, steps))
+    print("checkpoint_at_end = false: %s, none at step %d" % (", ".join(got), steps))
+
+
 def check_xdmf(out, expect_grids, n_expected=None):
     """Every DataItem of the index names an existing dataset of its stated shape and type."""
     root = ET.parse(os.path.join(out, "snapshots.xdmf")).getroot()
@@ -509,6 +527,8 @@ def main():
         scenario_refusals(int(p[0]))
     elif s == "snapshots":
         scenario_snapshots(int(p[0]))
+    elif s == "no_final_checkpoint":
+        scenario_no_final_checkpoint()
     else:
         fail("unknown scenario " + s)
     print("PASS")
