@@ -9,8 +9,9 @@ packages=(
   libeigen3-dev libmetis-dev                 # found by CMake (see README)
   libtoml11-dev libcli11-dev                 # case files, command line
   libgtest-dev googletest                    # tests
-  python3 python3-numpy python3-scipy python3-matplotlib python3-h5py   # analysis tools
+  python3 python3-numpy python3-scipy python3-matplotlib python3-h5py python3-pil   # analysis, pictures
   clang-format
+  slurm-wlm munge                            # the one-node SLURM of the slurm test (tests/slurm)
 )
 missing=()
 for p in "${packages[@]}"; do
