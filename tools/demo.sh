@@ -14,4 +14,9 @@ mpirun "${root_flags[@]}" --oversubscribe -np 2 build/icedem run inputs/demo.tom
 # 4 Welch segments: the demo's ~0.6 s steady stage must hold 2 pile periods per
 # segment (docs/analysis.md); the default 8 needs ~0.9 s.
 tools/icedem-analyze out/demo/history.h5 --segments 4 --plots out/demo/plots | tee out/demo/analysis.txt
-echo "history: out/demo/history.h5, plots: out/demo/plots/, analysis: out/demo/analysis.txt"
+# One picture of the crushed ice (the last snapshot, elements coloured by bond
+# damage, the pile drawn); `tools/icedem-render out/demo` without --movie none
+# also makes the movie of all 51 snapshots.
+tools/icedem-render out/demo --snapshots last --movie none --out out/demo/render
+echo "history: out/demo/history.h5, plots: out/demo/plots/, analysis: out/demo/analysis.txt,"
+echo "picture: out/demo/render/damage_*.png (the last snapshot)"
