@@ -174,6 +174,27 @@ if(ICEDEM_CUDA)
 endif()
 # --- end of GPU tests block ----------------------------------------------------
 
+# The jobs/ templates on a real one-node SLURM (munged, slurmctld, slurmd of
+# the test's own): USR1 + requeue bit for bit, a hard kill, an array, the
+# smoke job; every job must end COMPLETED. Skipped (77) only where the
+# daemons cannot start (not root, slurm-wlm missing).
+add_test(NAME slurm_jobs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_jobs.sh ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_jobs ${ICEDEM_PYTHON})
+set_tests_properties(slurm_jobs PROPERTIES LABELS slurm PROCESSORS 2 SKIP_RETURN_CODE 77 TIMEOUT 900
+                     ENVIRONMENT OMP_NUM_THREADS=1)
+
+# tools/icedem-render on a tiny run: the matplotlib path always, the ParaView
+# path where pvpython and xvfb-run are installed (skipped, 77, otherwise).
+foreach(backend matplotlib paraview)
+  add_test(NAME render_${backend}
+           COMMAND ${ICEDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/render/render_check.py
+                   --icedem $<TARGET_FILE:icedem> --case ${CMAKE_CURRENT_SOURCE_DIR}/cases/tiny.toml
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/render_${backend} --python ${ICEDEM_PYTHON}
+                   --backend ${backend})
+  set_tests_properties(render_${backend} PROPERTIES LABELS regression SKIP_RETURN_CODE 77 TIMEOUT 600)
+endforeach()
+
 # Formatting: the tracked C++/CUDA sources follow .clang-format.
 find_program(ICEDEM_CLANG_FORMAT clang-format)
 if(ICEDEM_CLANG_FORMAT)
