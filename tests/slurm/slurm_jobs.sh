@@ -91,7 +91,7 @@ echo "USR1 sent to job $usr1"
 
 killed=$(submit ci-killed CASE="$case" OUT="$work/killed" -- "${small[@]}" "$src/jobs/bohai_cpu.slurm")
 sweep=$(submit ci-sweep BACKEND=cpu CASE="$case" SPEEDS="0.5 1.0" LENGTHS="0.5 0.5" END_TIME=0.02 \
-  OUT_PREFIX="$work/wt_" -- --nodes=1 --ntasks-per-node=1 --time=00:05:00 --array=0-1 \
+  OUT_PREFIX="$work/wt_" -- --nodes=1 --ntasks-per-node=1 --time=00:15:00 --array=0-1 \
   --chdir="$work/jobs" "$src/jobs/wind_turbine_sweep.slurm")
 # The smoke job's MPI tests: the cheap ones (GTEST_FILTER reaches the tasks;
 # ctest runs the whole binary on 1, 2 and 3 ranks anyway).
@@ -129,6 +129,9 @@ echo "all jobs ended after $((SECONDS - t0)) s"
 bad=0
 for j in "$ref" "$usr1" "$killed" "$smoke" "${sweep_tasks[@]}"; do
   s=$(state "$j")
+  # Only usr1 and killed are meant to rerun (a time limit under the
+  # templates' USR1 lead would signal every job at once).
+  case $j in "$usr1" | "$killed") ;; *) [ "$(field "$j" Restarts)" = 0 ] || fail "job $j reran" ;; esac
   echo "job $j ran $(field "$j" RunTime) ($(field "$j" JobName)): $s, exit $(field "$j" ExitCode), restarts $(field "$j" Restarts)"
   [ "$s" = COMPLETED ] || bad=1
 done
