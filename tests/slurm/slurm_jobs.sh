@@ -176,7 +176,8 @@ import sys, h5py
 f = h5py.File(sys.argv[1], "r")
 v, t = float(f.attrs["ice_speed"]), f["/history/time"][-1]
 print("sweep %s: ice_speed %g m/s, last sample t = %.4f s" % (sys.argv[1], v, t))
-sys.exit(0 if abs(v - float(sys.argv[2])) < 1e-12 and abs(t - 0.02) < 1e-9 else 1)
+dt = float(f.attrs["sample_interval"])  # the last sample is within one interval of END_TIME
+sys.exit(0 if abs(v - float(sys.argv[2])) < 1e-12 and 0.02 - dt < t <= 0.02 + 1e-12 else 1)
 PY
 done
 grep -q "PASSED" "$work/jobs/ci-smoke-$smoke.log" || fail "smoke: mpi_tests did not pass"
