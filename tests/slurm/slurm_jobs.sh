@@ -64,8 +64,8 @@ submit() {  # submit NAME VAR=VALUE... -- SBATCH_ARGS... : prints the job id
 }
 state() { scontrol show job -o "$1" 2> /dev/null | grep -o 'JobState=[A-Z_]*' | cut -d= -f2; }
 field() { scontrol show job -o "$1" 2> /dev/null | grep -o " $2=[^ ]*" | cut -d= -f2; }
-wait_for() {  # wait_for TEST_COMMAND... : up to 300 s
-  local deadline=$((SECONDS + 300))
+wait_for() {  # wait_for TEST_COMMAND... : up to WAIT_S (600 s; the jobs take ~2 min on
+  local deadline=$((SECONDS + ${WAIT_S:-600}))  # an idle 2-core machine, 5+ under load 10)
   until "$@"; do
     [ $SECONDS -lt $deadline ] || fail "timed out waiting for: $*"
     sleep 0.2
