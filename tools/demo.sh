@@ -16,4 +16,9 @@ mpirun "${root_flags[@]}" --oversubscribe -np 2 build/icedem run inputs/demo.tom
 # 10 Hz pile is intermittent_contact: a train of separate impacts with the pile
 # free about three quarters of the time, not steady crushing (docs/analysis.md 5).
 tools/icedem-analyze out/demo/history.h5 --plots out/demo/plots | tee out/demo/analysis.txt
-echo "history: out/demo/history.h5, plots: out/demo/plots/, analysis: out/demo/analysis.txt"
+# One picture of the crushed ice (the last snapshot, elements coloured by bond
+# damage, the pile drawn); `tools/icedem-render out/demo` without --movie none
+# also makes the movie of all 51 snapshots.
+tools/icedem-render out/demo --snapshots last --movie none --out out/demo/render
+echo "history: out/demo/history.h5, plots: out/demo/plots/, analysis: out/demo/analysis.txt,"
+echo "picture: out/demo/render/damage_*.png (the last snapshot)"
