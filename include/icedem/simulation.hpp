@@ -82,6 +82,8 @@ class Simulation {
   void flushHistory() {
     if (m_history) m_history->flush();
   }
+  /// The history writer (rank 0; null elsewhere and without a history).
+  const HistoryWriter* history() const { return m_history.get(); }
   /// Adds wall time spent in output hooks (checkpoints, snapshots) to timers().io [s].
   void addIoTime(double seconds) { m_timers.io += seconds; }
 

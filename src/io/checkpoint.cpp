@@ -5,13 +5,17 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <numeric>
 #include <regex>
 #include <sstream>
 
 #include "checkpoint_hdf5.hpp"
+#include "checksum.hpp"
+#include "icedem/io/output_error.hpp"
 #include "icedem/simulation.hpp"
+#include "space_reserve.hpp"
 
 namespace icedem {
 
@@ -68,6 +72,47 @@ std::string dimsText(const std::vector<hsize_t>& d) {
   return os.str();
 }
 
+const char* kChecksumAttr = "checksum";
+
+/// The header's checksum: the scalar facts a restart takes from the root
+/// attributes, then the configuration text (docs/output-format.md).
+uint64_t headerChecksum(const CheckpointInfo& i) {
+  uint64_t w[8];
+  std::memcpy(&w[0], &i.step, 8);
+  std::memcpy(&w[1], &i.time, 8);
+  std::memcpy(&w[2], &i.time_step, 8);
+  std::memcpy(&w[3], &i.failures_total, 8);
+  std::memcpy(&w[4], &i.failures_since_sample, 8);
+  std::memcpy(&w[5], &i.rank_count, 8);
+  std::memcpy(&w[6], &i.particles, 8);
+  std::memcpy(&w[7], &i.config_hash, 8);
+  std::string bytes(reinterpret_cast<const char*>(w), sizeof w);
+  bytes += i.config;
+  return checksum::row(0, bytes.data(), bytes.size());
+}
+
+/// A small dataset's checksum: its values as one row of gid 0.
+uint64_t valuesChecksum(const std::vector<double>& v) {
+  return checksum::row(0, v.data(), v.size() * sizeof(double));
+}
+
+/// Bytes of one particle's row over every state dataset (1,988 now).
+double rowBytes() {
+  ParticleStore none;
+  double b = 0.0;
+  forEachStateField(none, [&](const char*, auto& v, hsize_t width) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    b += static_cast<double>(sizeof(T)) * static_cast<double>(width ? width : 1);
+  });
+  return b;
+}
+
+std::string megabytes(double b) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g MB", b / 1e6);
+  return buf;
+}
+
 /// Rank 0's checks of a checkpoint file with the serial driver; "" if usable.
 std::string inspect(const std::string& path, CheckpointInfo& info) {
   std::error_code ec;
@@ -79,13 +124,16 @@ std::string inspect(const std::string& path, CheckpointInfo& info) {
   if (!h5::readInt64Attr(r, "format_version", info.format_version))
     return "not an icedem checkpoint (no format_version attribute)";
   h5::readStringAttr(r, "icedem_version", info.icedem_version);
-  if (info.format_version != kCheckpointFormatVersion) {
+  if (info.format_version < kCheckpointOldestReadable ||
+      info.format_version > kCheckpointFormatVersion) {
     std::ostringstream os;
     os << "checkpoint format version " << info.format_version << " (icedem "
        << (info.icedem_version.empty() ? "?" : info.icedem_version) << "); this icedem ("
-       << ICEDEM_VERSION << ") reads format version " << kCheckpointFormatVersion;
+       << ICEDEM_VERSION << ") reads format versions " << kCheckpointOldestReadable << " to "
+       << kCheckpointFormatVersion;
     return os.str();
   }
+  info.checksummed = info.format_version >= 2;
   struct {
     const char* name;
     bool ok;
@@ -102,6 +150,15 @@ std::string inspect(const std::string& path, CheckpointInfo& info) {
   };
   for (const auto& a : attrs)
     if (!a.ok) return std::string("missing or unreadable attribute '") + a.name + "'";
+  if (!h5::readDoubleAttr(r, "time_step", info.time_step)) info.time_step = 0.0;
+  if (info.checksummed) {
+    uint64_t stored = 0;
+    if (!h5::readUint64Attr(r, "header_checksum", stored))
+      return "missing or unreadable attribute 'header_checksum'";
+    if (stored != headerChecksum(info))
+      return "corrupt: the header (step, time, counters or configuration) does not match its "
+             "checksum";
+  }
   if (info.particles <= 0 || info.step < 0 || info.rank_count <= 0)
     return "corrupt header (particles, step or rank_count out of range)";
   h5::Handle g(H5Gopen2(r, kParticlesGroup, H5P_DEFAULT));
@@ -114,19 +171,38 @@ std::string inspect(const std::string& path, CheckpointInfo& info) {
     const std::vector<hsize_t> d = h5::datasetDims(g.get(), name);
     const std::vector<hsize_t> want =
         width ? std::vector<hsize_t>{n, width} : std::vector<hsize_t>{n};
-    if (d.empty())
+    if (d.empty()) {
       err = std::string("missing dataset /") + kParticlesGroup + "/" + name;
-    else if (d != want)
+    } else if (d != want) {
       err = std::string("dataset /") + kParticlesGroup + "/" + name + " has dimensions " +
             dimsText(d) + ", expected " + dimsText(want);
+    } else if (info.checksummed) {
+      uint64_t sum = 0;
+      h5::Handle ds(H5Dopen2(g.get(), name, H5P_DEFAULT));
+      if (!ds.valid() || !h5::readUint64Attr(ds.get(), kChecksumAttr, sum))
+        err = std::string("missing checksum of dataset /") + kParticlesGroup + "/" + name;
+      info.checksums.push_back(sum);
+    }
   });
   if (!err.empty()) return err;
-  if (!h5::readSmall(r, kPileDataset, info.pile_state))
-    return std::string("missing dataset /") + kPileDataset;
+  // The small datasets are read here whole: verified here.
+  auto small = [&](const char* name, std::vector<double>& out) -> std::string {
+    if (!h5::readSmall(r, name, out)) return std::string("missing dataset /") + name;
+    if (!info.checksummed) return "";
+    uint64_t sum = 0;
+    h5::Handle ds(H5Dopen2(r, name, H5P_DEFAULT));
+    if (!ds.valid() || !h5::readUint64Attr(ds.get(), kChecksumAttr, sum))
+      return std::string("missing checksum of dataset /") + name;
+    if (sum != valuesChecksum(out))
+      return std::string("corrupt: dataset /") + name + " does not match its checksum";
+    return "";
+  };
+  err = small(kPileDataset, info.pile_state);
+  if (!err.empty()) return err;
   if (info.pile_state.size() != 15)
     return std::string("dataset /") + kPileDataset + " must hold 15 values";
-  if (!h5::readSmall(r, kCutsDataset, info.cuts))
-    return std::string("missing dataset /") + kCutsDataset;
+  err = small(kCutsDataset, info.cuts);
+  if (!err.empty()) return err;
   if (static_cast<int64_t>(info.cuts.size()) != info.rank_count + 1)
     return std::string("dataset /") + kCutsDataset + " must hold rank_count + 1 values";
   return "";
@@ -192,6 +268,12 @@ bool CheckpointWriter::isFileName(const std::string& name) {
   return std::regex_match(name, pattern);
 }
 
+double checkpointBytes(int64_t particles) {
+  // HDF5's metadata (41 datasets, their attributes, the configuration) and
+  // the small datasets take well under a megabyte.
+  return rowBytes() * static_cast<double>(particles) + 1.0e6;
+}
+
 std::string CheckpointWriter::write(Simulation& sim) {
   const double t0 = Communicator::wtime();
   ParticleSystem& ps = sim.particles();
@@ -211,65 +293,145 @@ std::string CheckpointWriter::write(Simulation& sim) {
 
   const std::string final_path = m_dir + "/" + fileName(sim.stepIndex());
   const std::string tmp = final_path + ".tmp";
-  {
-    h5::Handle f = h5::createParallel(tmp);
-    const hid_t r = f.get();
-    const Config& c = sim.config();
-    h5::int64Attr(r, "format_version", kCheckpointFormatVersion);
-    h5::stringAttr(r, "icedem_version", ICEDEM_VERSION);
-    h5::stringAttr(r, "case_name", c.case_.name);
-    h5::int64Attr(r, "step", sim.stepIndex());
-    h5::doubleAttr(r, "time", sim.time());
-    h5::doubleAttr(r, "time_step", sim.model().dt);
-    h5::int64Attr(r, "failures_total", sim.failuresTotal());
-    h5::int64Attr(r, "failures_since_sample", sim.failuresSinceSample());
-    h5::int64Attr(r, "rank_count", m_comm.size());
-    h5::int64Attr(r, "particles", total);
-    h5::stringAttr(r, "config", toTomlString(c));
-    h5::uint64Attr(r, "config_hash", configHash(c));
+  // Room first (rank 0 looks, all get the verdict): a write that would fill
+  // the disk is not begun.
+  std::string err;
+  if (m_comm.isRoot()) {
+    const double need = checkpointBytes(total), free = freeBytes(m_dir);
+    if (free >= 0.0 && free < need)
+      err = "no room for the checkpoint " + final_path + ": it needs " + megabytes(need) + ", " +
+            megabytes(free) + " are free there";
+  }
+  m_comm.broadcast(err, 0);
+  if (!err.empty()) throw OutputError(err);
+  // Room for the close, whatever fills the disk meanwhile (space_reserve.hpp).
+  SpaceReserve reserve;
+  if (m_comm.isRoot()) {
+    char name[48];
+    std::snprintf(name, sizeof name, "/ckpt_%012lld.reserve.tmp",
+                  static_cast<long long>(sim.stepIndex()));
+    reserve = SpaceReserve(m_dir + name);
+  }
 
-    h5::Handle g(H5Gcreate2(r, kParticlesGroup, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-    if (!g.valid()) throw std::runtime_error("checkpoint: cannot create /particles in " + tmp);
+  h5::AgreedSteps steps(m_comm);
+  {
+    h5::Handle f, g;
+    steps.step([&] { f = h5::createParallel(tmp); });
+    steps.step([&] {
+      const hid_t r = f.get();
+      const Config& c = sim.config();
+      CheckpointInfo head;
+      head.step = sim.stepIndex();
+      head.time = sim.time();
+      head.time_step = sim.model().dt;
+      head.failures_total = sim.failuresTotal();
+      head.failures_since_sample = sim.failuresSinceSample();
+      head.rank_count = m_comm.size();
+      head.particles = total;
+      head.config = toTomlString(c);
+      head.config_hash = configHash(c);
+      h5::int64Attr(r, "format_version", kCheckpointFormatVersion);
+      h5::stringAttr(r, "icedem_version", ICEDEM_VERSION);
+      h5::stringAttr(r, "case_name", c.case_.name);
+      h5::int64Attr(r, "step", head.step);
+      h5::doubleAttr(r, "time", head.time);
+      h5::doubleAttr(r, "time_step", head.time_step);
+      h5::int64Attr(r, "failures_total", head.failures_total);
+      h5::int64Attr(r, "failures_since_sample", head.failures_since_sample);
+      h5::int64Attr(r, "rank_count", head.rank_count);
+      h5::int64Attr(r, "particles", head.particles);
+      h5::stringAttr(r, "config", head.config);
+      h5::uint64Attr(r, "config_hash", head.config_hash);
+      h5::uint64Attr(r, "header_checksum", headerChecksum(head));
+      g = h5::Handle(H5Gcreate2(r, kParticlesGroup, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+      if (!g.valid()) throw std::runtime_error("cannot create /particles: " + h5::errorText());
+    });
+    std::vector<const char*> names;
+    std::vector<uint64_t> sums;
     std::vector<char> buf;
     forEachStateField(h, [&](const char* name, auto& v, hsize_t width) {
+      if (steps.failed()) return;
       using T = typename std::decay_t<decltype(v)>::value_type;
       const size_t w = width ? static_cast<size_t>(width) : 1;
       buf.resize(static_cast<size_t>(n) * w * sizeof(T));
       T* out = reinterpret_cast<T*>(buf.data());
+      uint64_t sum = 0;
       for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
         const size_t i = static_cast<size_t>(order[k]);
         for (size_t s = 0; s < w; ++s) out[k * w + s] = v[i * w + s];
+        sum += checksum::row(gids[k], out + k * w, w * sizeof(T));
       }
-      h5::writeRows(g.get(), name, fileType(v), memType(v), static_cast<hsize_t>(total), width,
-                    runs, out);
+      names.push_back(name);
+      sums.push_back(sum);
+      steps.step([&] {
+        h5::writeRows(g.get(), name, fileType(v), memType(v), static_cast<hsize_t>(total), width,
+                      runs, out);
+      });
       h5::testDelay();
     });
-    h5::writeSmall(r, kPileDataset, sim.pile().pack(), m_comm.isRoot());
-    h5::writeSmall(r, kCutsDataset, sim.decomposition().cuts(), m_comm.isRoot());
-  }  // collective close
-  m_comm.barrier();
+    steps.step([&] {
+      const hid_t r = f.get();
+      const std::vector<double> pile = sim.pile().pack(), cuts = sim.decomposition().cuts();
+      h5::writeSmall(r, kPileDataset, pile, m_comm.isRoot());
+      h5::writeSmall(r, kCutsDataset, cuts, m_comm.isRoot());
+      for (const auto& [name, values] :
+           {std::make_pair(kPileDataset, &pile), std::make_pair(kCutsDataset, &cuts)}) {
+        h5::Handle d(H5Dopen2(r, name, H5P_DEFAULT));
+        h5::uint64Attr(d.get(), kChecksumAttr, valuesChecksum(*values));
+      }
+    });
+    if (!steps.failed()) {
+      const std::vector<uint64_t> all = checksum::sumAll(sums, m_comm);
+      steps.step([&] {
+        for (size_t k = 0; k < names.size(); ++k) {
+          h5::Handle d(H5Dopen2(g.get(), names[k], H5P_DEFAULT));
+          if (!d.valid()) throw std::runtime_error(std::string("cannot reopen ") + names[k]);
+          h5::uint64Attr(d.get(), kChecksumAttr, all[k]);
+        }
+      });
+    }
+    g.reset();
+    // The collective close writes the metadata: a full disk may show only
+    // here, and a failed close is fatal to HDF5. The reserve makes room.
+    reserve.release();
+    const bool closed = f.close();
+    steps.check(closed, closed ? std::string() : "closing the file: " + h5::errorText());
+  }
   double bytes = 0.0;
-  std::string err;
+  if (steps.failed()) {
+    std::string why = steps.firstError();
+    if (m_comm.isRoot()) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      const double free = freeBytes(m_dir);
+      if (free >= 0.0 && free < checkpointBytes(total))
+        why += " (the disk is full: " + megabytes(free) + " free after removing the partial file)";
+    }
+    m_comm.broadcast(why, 0);
+    throw OutputError("cannot write the checkpoint " + final_path + ": " + why +
+                      "; earlier checkpoints are kept");
+  }
   if (m_comm.isRoot()) {
     // On disk before it gets its final name (a node crash after the rename
     // must not leave a named, incomplete file).
     const int fd = ::open(tmp.c_str(), O_RDONLY);
     if (fd >= 0) {
-      ::fsync(fd);
+      if (::fsync(fd) != 0) err = "cannot sync " + tmp + ": " + std::strerror(errno);
       ::close(fd);
     }
     std::error_code ec;
     bytes = static_cast<double>(fs::file_size(tmp, ec));
-    fs::rename(tmp, final_path, ec);
-    if (ec) {
-      err = "checkpoint: cannot rename " + tmp + ": " + ec.message();
+    if (err.empty()) fs::rename(tmp, final_path, ec);
+    if (!err.empty() || ec) {
+      if (err.empty()) err = "cannot rename " + tmp + ": " + ec.message();
+      fs::remove(tmp, ec);
     } else if (m_keep > 0) {
       std::vector<std::string> all = listCheckpoints(m_dir);
       for (size_t k = 0; k + static_cast<size_t>(m_keep) < all.size(); ++k) fs::remove(all[k], ec);
     }
   }
   m_comm.broadcast(err, 0);
-  if (!err.empty()) throw std::runtime_error(err);
+  if (!err.empty()) throw OutputError("checkpoint: " + err + "; earlier checkpoints are kept");
   ++m_written;
   m_last_step = sim.stepIndex();
   m_last_bytes = bytes;
@@ -303,6 +465,19 @@ std::string resolveCheckpointPath(const std::string& p) {
                         ": no complete checkpoint (ckpt_<step>.h5) in it");
 }
 
+std::vector<std::string> checkpointCandidates(const std::string& p, bool* named_file) {
+  std::error_code ec;
+  *named_file = !fs::is_directory(p, ec);
+  if (*named_file) return {p};
+  for (const std::string& d : {p + "/checkpoints", p}) {
+    std::vector<std::string> all = listCheckpoints(d);
+    std::reverse(all.begin(), all.end());
+    if (!all.empty()) return all;
+  }
+  throw CheckpointError("cannot restart from " + p +
+                        ": no complete checkpoint (ckpt_<step>.h5) in it");
+}
+
 // ---------------------------------------------------------------------------
 // Reading
 
@@ -325,10 +500,15 @@ CheckpointInfo readCheckpointInfo(const std::string& path, const Communicator& c
                              static_cast<double>(info.failures_total),
                              static_cast<double>(info.failures_since_sample),
                              static_cast<double>(info.rank_count),
-                             static_cast<double>(info.particles)};
+                             static_cast<double>(info.particles),
+                             info.time_step,
+                             info.checksummed ? 1.0 : 0.0};
   comm.broadcast(num, 0);
   std::string hash = hashHex(info.config_hash);
   comm.broadcast(hash, 0);
+  std::string sums;
+  for (uint64_t v : info.checksums) sums += hashHex(v) + " ";
+  comm.broadcast(sums, 0);
   comm.broadcast(info.config, 0);
   comm.broadcast(info.icedem_version, 0);
   comm.broadcast(info.pile_state, 0);
@@ -340,7 +520,12 @@ CheckpointInfo readCheckpointInfo(const std::string& path, const Communicator& c
   info.failures_since_sample = static_cast<int64_t>(num[4]);
   info.rank_count = static_cast<int64_t>(num[5]);
   info.particles = static_cast<int64_t>(num[6]);
+  info.time_step = num[7];
+  info.checksummed = num[8] != 0.0;
   info.config_hash = std::stoull(hash, nullptr, 16);
+  info.checksums.clear();
+  std::istringstream is(sums);
+  for (std::string w; is >> w;) info.checksums.push_back(std::stoull(w, nullptr, 16));
   return info;
 }
 
@@ -365,6 +550,8 @@ void readCheckpointParticles(const CheckpointInfo& info, const Communicator& com
   const int count = static_cast<int>(last - first);
   store.resize(count, count);
   std::string err;
+  std::vector<const char*> names;
+  std::vector<uint64_t> sums;
   {
     h5::Handle f = h5::openParallel(info.path);
     // The same on every rank (same file, rank 0 opened it already).
@@ -377,10 +564,27 @@ void readCheckpointParticles(const CheckpointInfo& info, const Communicator& com
             err.empty())
           err = std::string("cannot read dataset /") + kParticlesGroup + "/" + name +
                 " (truncated or corrupt)";
+        using T = typename std::decay_t<decltype(v)>::value_type;
+        const size_t w = width ? static_cast<size_t>(width) : 1;
+        uint64_t sum = 0;
+        for (int k = 0; k < count; ++k)
+          sum += checksum::row(first + k, v.data() + static_cast<size_t>(k) * w, w * sizeof(T));
+        names.push_back(name);
+        sums.push_back(sum);
       });
     } else {
       err = "cannot open it with MPI-IO";
     }
+  }
+  if (info.checksummed && !comm.anyAll(!err.empty())) {
+    // Checksums over all ranks' blocks: the same verdict everywhere.
+    const std::vector<uint64_t> all = checksum::sumAll(sums, comm);
+    for (size_t k = 0; k < all.size() && k < info.checksums.size(); ++k)
+      if (all[k] != info.checksums[k]) {
+        err = std::string("corrupt: dataset /") + kParticlesGroup + "/" + names[k] +
+              " does not match its checksum (its bytes changed after it was written)";
+        break;
+      }
   }
   if (err.empty())
     for (int k = 0; k < count; ++k)
@@ -391,6 +595,21 @@ void readCheckpointParticles(const CheckpointInfo& info, const Communicator& com
       }
   if (comm.anyAll(!err.empty()))
     refuse(info.path, err.empty() ? "a read failed on another rank" : err);
+}
+
+LoadedCheckpoint loadCheckpoint(const std::string& path, const Communicator& comm) {
+  LoadedCheckpoint ck;
+  ck.info = readCheckpointInfo(path, comm);
+  readCheckpointParticles(ck.info, comm, ck.particles);
+  return ck;
+}
+
+void restoreCheckpoint(Simulation& sim, LoadedCheckpoint& ck, int64_t step) {
+  sim.particles().host() = std::move(ck.particles);
+  std::vector<double> cuts;
+  if (ck.info.rank_count == sim.comm().size()) cuts = ck.info.cuts;
+  sim.restoreState(step, ck.info.failures_total, ck.info.failures_since_sample, ck.info.pile_state,
+                   cuts);
 }
 
 void restoreCheckpoint(Simulation& sim, const CheckpointInfo& info) {

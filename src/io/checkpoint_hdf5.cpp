@@ -15,12 +15,18 @@ namespace h5 {
 namespace {
 
 void check(herr_t e, const std::string& what) {
-  if (e < 0) throw std::runtime_error("HDF5 error: " + what);
+  if (e < 0) throw std::runtime_error(what + ": " + errorText());
 }
 
 hid_t checkId(hid_t id, const std::string& what) {
-  if (id < 0) throw std::runtime_error("HDF5 error: " + what);
+  if (id < 0) throw std::runtime_error(what + ": " + errorText());
   return id;
+}
+
+herr_t innermost(unsigned n, const H5E_error2_t* e, void* data) {
+  // Walked upward: the first entry is the innermost, where the cause is.
+  if (n == 0 && e && e->desc) *static_cast<std::string*>(data) = e->desc;
+  return 0;
 }
 
 Handle mpioFapl() {
@@ -62,6 +68,48 @@ bool readScalarAttr(hid_t loc, const char* name, T& out, H5T_class_t cls, hid_t 
 
 void silenceErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
+std::string errorText() {
+  std::string desc;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &desc);
+  // The file drivers quote the system's message: "..., error message = 'No
+  // space left on device', ...". That is the cause; the rest is offsets.
+  const std::string key = "error message = '";
+  const size_t at = desc.find(key);
+  if (at != std::string::npos) {
+    const size_t end = desc.find('\'', at + key.size());
+    desc = desc.substr(at + key.size(),
+                       end == std::string::npos ? std::string::npos : end - at - key.size());
+  }
+  for (char& c : desc)
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  if (desc.size() > 200) desc = desc.substr(0, 200) + "...";
+  return desc.empty() ? std::string("unknown HDF5 error") : desc;
+}
+
+std::string AgreedSteps::firstError() const {
+  const double who = m_comm.minAll(m_mine.empty() ? static_cast<double>(m_comm.size())
+                                                  : static_cast<double>(m_comm.rank()));
+  if (who >= m_comm.size()) return std::string();
+  std::string msg = m_mine;
+  m_comm.broadcast(msg, static_cast<int>(who));
+  return msg;
+}
+
+bool Handle::close() {
+  if (m_id < 0) return true;
+  herr_t e = 0;
+  switch (H5Iget_type(m_id)) {
+    case H5I_FILE:
+      e = H5Fclose(m_id);
+      break;
+    default:
+      reset();
+      return true;
+  }
+  m_id = -1;
+  return e >= 0;
+}
+
 void Handle::reset() {
   if (m_id < 0) return;
   switch (H5Iget_type(m_id)) {
@@ -96,7 +144,7 @@ Handle createParallel(const std::string& path) {
   silenceErrors();
   Handle fapl = mpioFapl();
   Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()));
-  if (!f.valid()) throw std::runtime_error("cannot create " + path);
+  if (!f.valid()) throw std::runtime_error("cannot create " + path + ": " + errorText());
   return f;
 }
 

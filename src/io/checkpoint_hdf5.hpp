@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "icedem/comm/communicator.hpp"
 #include "icedem/particle_store.hpp"
 
 namespace icedem {
@@ -17,6 +18,12 @@ namespace h5 {
 
 /// Turns off HDF5's printing of its error stack (we report one line ourselves).
 void silenceErrors();
+
+/// The innermost message of HDF5's current error stack, on one line (the
+/// system's error text where HDF5 quotes one: "No space left on device");
+/// "unknown HDF5 error" when the stack is empty. Call it right after the
+/// failed call (the next HDF5 call clears the stack).
+std::string errorText();
 
 /// Closes an HDF5 handle (file, group, dataset, space, type, plist, attribute).
 class Handle {
@@ -38,6 +45,9 @@ class Handle {
   hid_t get() const { return m_id; }
   bool valid() const { return m_id >= 0; }
   void reset();
+  /// Closes now and returns false if closing failed (a file's close
+  /// writes its metadata: a full disk shows there).
+  bool close();
 
  private:
   hid_t m_id = -1;
@@ -93,6 +103,40 @@ bool readDoubleAttr(hid_t loc, const char* name, double& out);
 std::vector<hsize_t> datasetDims(hid_t loc, const char* path);
 /// Reads a whole small 1-D double dataset; false on failure.
 bool readSmall(hid_t loc, const char* name, std::vector<double>& out);
+
+/// A collective write in steps that may fail on some ranks only (a full
+/// disk shows on the ranks that write): each rank keeps its first failure
+/// and still makes every collective call its peers make; after each step
+/// the ranks agree, and once one failed all skip the remaining steps.
+class AgreedSteps {
+ public:
+  explicit AgreedSteps(const Communicator& comm) : m_comm(comm) {}
+  /// Runs `f` (unless a step failed already), then agrees (collective).
+  template <class F>
+  void step(F&& f) {
+    if (m_failed) return;
+    try {
+      f();
+    } catch (const std::exception& e) {
+      m_mine = e.what();
+    }
+    agree();
+  }
+  /// Records a failure found outside a step, and agrees (collective).
+  void check(bool ok, const std::string& why) {
+    if (!ok && m_mine.empty()) m_mine = why;
+    agree();
+  }
+  bool failed() const { return m_failed; }
+  /// Collective: the failure of the lowest rank that had one, on every rank.
+  std::string firstError() const;
+
+ private:
+  void agree() { m_failed = m_comm.anyAll(!m_mine.empty()); }
+  Communicator m_comm;
+  std::string m_mine;
+  bool m_failed = false;
+};
 
 /// Sleeps ICEDEM_TEST_CHECKPOINT_DELAY_MS milliseconds if that variable is
 /// set (tests kill a run in the middle of a write).

@@ -2,9 +2,13 @@
 
 #include <hdf5.h>
 
+#include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include "checkpoint_hdf5.hpp"
+#include "icedem/io/output_error.hpp"
+#include "space_reserve.hpp"
 
 namespace icedem {
 
@@ -48,30 +52,36 @@ int64_t intColumn(const HistorySample& s, int c) {
 }
 
 void check(herr_t e, const char* what) {
-  if (e < 0) throw std::runtime_error(std::string("HDF5 error in history file: ") + what);
+  if (e < 0) throw std::runtime_error(std::string(what) + ": " + h5::errorText());
+}
+
+hid_t checkId(hid_t id, const char* what) {
+  if (id < 0) throw std::runtime_error(std::string(what) + ": " + h5::errorText());
+  return id;
 }
 
 void stringAttr(hid_t loc, const char* name, const std::string& value) {
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.empty() ? 1 : value.size());
-  H5Tset_strpad(type, H5T_STR_NULLTERM);
-  hid_t space = H5Screate(H5S_SCALAR);
-  if (H5Aexists(loc, name) > 0) H5Adelete(loc, name);
-  hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  check(H5Awrite(a, type, value.empty() ? "" : value.c_str()), name);
-  H5Aclose(a);
-  H5Sclose(space);
-  H5Tclose(type);
+  h5::Handle type(checkId(H5Tcopy(H5T_C_S1), name));
+  check(H5Tset_size(type.get(), value.empty() ? 1 : value.size()), name);
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), name);
+  h5::Handle space(checkId(H5Screate(H5S_SCALAR), name));
+  if (H5Aexists(loc, name) > 0) check(H5Adelete(loc, name), name);
+  h5::Handle a(
+      checkId(H5Acreate2(loc, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), name));
+  check(H5Awrite(a.get(), type.get(), value.empty() ? "" : value.c_str()), name);
 }
 
 template <class T>
 void scalarAttr(hid_t loc, const char* name, T value, hid_t type) {
-  hid_t space = H5Screate(H5S_SCALAR);
-  if (H5Aexists(loc, name) > 0) H5Adelete(loc, name);
-  hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  check(H5Awrite(a, type, &value), name);
-  H5Aclose(a);
-  H5Sclose(space);
+  h5::Handle space(checkId(H5Screate(H5S_SCALAR), name));
+  if (H5Aexists(loc, name) > 0) check(H5Adelete(loc, name), name);
+  h5::Handle a(checkId(H5Acreate2(loc, name, type, space.get(), H5P_DEFAULT, H5P_DEFAULT), name));
+  check(H5Awrite(a.get(), type, &value), name);
+}
+
+std::string folderOf(const std::string& path) {
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return dir.empty() ? "." : dir;
 }
 
 }  // namespace
@@ -85,121 +95,173 @@ std::string storedHistoryConfig(const std::string& path) {
 }
 
 struct HistoryWriter::Impl {
+  SpaceReserve reserve;  ///< room for the close, released just before it
   hid_t file = -1;
   hid_t group = -1;
   hid_t dsets[kNumColumns];
+
+  Impl() {
+    for (hid_t& d : dsets) d = -1;
+  }
+  void close() {
+    for (hid_t& d : dsets) {
+      if (d >= 0) H5Dclose(d);
+      d = -1;
+    }
+    if (group >= 0) H5Gclose(group);
+    reserve.release();
+    if (file >= 0) H5Fclose(file);
+    group = file = -1;
+  }
 };
 
 HistoryWriter::HistoryWriter(const std::string& path, const HistoryAttributes& at,
                              double resume_time)
-    : m_impl(std::make_unique<Impl>()) {
+    : m_impl(std::make_unique<Impl>()),
+      m_path(path),
+      m_last_flush(std::chrono::steady_clock::now()) {
+  h5::silenceErrors();
   Impl& m = *m_impl;
-  if (resume_time >= 0.0) {
-    m.file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    if (m.file < 0)
-      throw std::runtime_error("cannot open the history file " + path + " to continue it");
-    m.group = H5Gopen2(m.file, "/history", H5P_DEFAULT);
-    for (int c = 0; c < kNumColumns; ++c)
-      m.dsets[c] = H5Dopen2(m.group, kColumns[c].name, H5P_DEFAULT);
-    // Keep the rows with time <= resume_time. Both are step * dt, so half a
-    // step of tolerance is plenty; a fraction of the sample interval is not:
-    // a restart a few steps before a sample would keep that sample and then
-    // record it again.
-    hid_t space = H5Dget_space(m.dsets[0]);
-    hsize_t n = 0;
-    H5Sget_simple_extent_dims(space, &n, nullptr);
-    H5Sclose(space);
-    std::vector<double> t(n);
-    if (n > 0)
-      check(H5Dread(m.dsets[0], H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data()),
-            "read time");
-    hsize_t keep = 0;
-    const double tol = 0.5 * at.time_step;
-    while (keep < n && t[keep] <= resume_time + tol) ++keep;
-    for (int c = 0; c < kNumColumns; ++c) check(H5Dset_extent(m.dsets[c], &keep), "truncate");
-    m_rows = static_cast<int64_t>(keep);
-  } else {
-    m.file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (m.file < 0) throw std::runtime_error("cannot create the history file " + path);
-    m.group = H5Gcreate2(m.file, "/history", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = 1024;
-    for (int c = 0; c < kNumColumns; ++c) {
-      hid_t space = H5Screate_simple(1, &zero, &unlimited);
-      hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-      H5Pset_chunk(dcpl, 1, &chunk);
-      m.dsets[c] = H5Dcreate2(m.group, kColumns[c].name,
-                              kColumns[c].integer ? H5T_STD_I64LE : H5T_IEEE_F64LE, space,
-                              H5P_DEFAULT, dcpl, H5P_DEFAULT);
-      stringAttr(m.dsets[c], "units", kColumns[c].units);
-      H5Pclose(dcpl);
-      H5Sclose(space);
+  const bool resume = resume_time >= 0.0;
+  try {
+    if (resume) {
+      m.file = checkId(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open");
+      m.group = checkId(H5Gopen2(m.file, "/history", H5P_DEFAULT), "open /history");
+      for (int c = 0; c < kNumColumns; ++c)
+        m.dsets[c] = checkId(H5Dopen2(m.group, kColumns[c].name, H5P_DEFAULT), kColumns[c].name);
+      // Keep the rows with time <= resume_time. Both are step * dt, so half a
+      // step of tolerance is plenty; a fraction of the sample interval is not:
+      // a restart a few steps before a sample would keep that sample and then
+      // record it again.
+      h5::Handle space(checkId(H5Dget_space(m.dsets[0]), "time"));
+      hsize_t n = 0;
+      H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+      std::vector<double> t(n);
+      if (n > 0)
+        check(H5Dread(m.dsets[0], H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data()),
+              "read time");
+      hsize_t keep = 0;
+      const double tol = 0.5 * at.time_step;
+      while (keep < n && t[keep] <= resume_time + tol) ++keep;
+      for (int c = 0; c < kNumColumns; ++c) check(H5Dset_extent(m.dsets[c], &keep), "truncate");
+      m_rows = static_cast<int64_t>(keep);
+      if (keep > 0) m_last_time = t[keep - 1];
+    } else {
+      m.file = checkId(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create");
+      m.group = checkId(H5Gcreate2(m.file, "/history", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                        "create /history");
+      hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = 1024;
+      for (int c = 0; c < kNumColumns; ++c) {
+        h5::Handle space(checkId(H5Screate_simple(1, &zero, &unlimited), kColumns[c].name));
+        h5::Handle dcpl(checkId(H5Pcreate(H5P_DATASET_CREATE), kColumns[c].name));
+        check(H5Pset_chunk(dcpl.get(), 1, &chunk), kColumns[c].name);
+        m.dsets[c] = checkId(H5Dcreate2(m.group, kColumns[c].name,
+                                        kColumns[c].integer ? H5T_STD_I64LE : H5T_IEEE_F64LE,
+                                        space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                             kColumns[c].name);
+        stringAttr(m.dsets[c], "units", kColumns[c].units);
+      }
     }
+    const hid_t root = m.file;
+    stringAttr(root, "icedem_version", at.version);
+    stringAttr(root, "config", at.config);
+    stringAttr(root, "case_name", at.case_name);
+    stringAttr(root, "failure_model", at.failure_model);
+    scalarAttr(root, "rank_count", at.rank_count, H5T_NATIVE_INT64);
+    scalarAttr(root, "pile_fixed", at.pile_fixed, H5T_NATIVE_INT64);
+    scalarAttr(root, "particles", at.particles, H5T_NATIVE_INT64);
+    scalarAttr(root, "bonds", at.bonds, H5T_NATIVE_INT64);
+    scalarAttr(root, "time_step", at.time_step, H5T_NATIVE_DOUBLE);
+    scalarAttr(root, "sample_interval", at.sample_interval, H5T_NATIVE_DOUBLE);
+    scalarAttr(root, "ice_speed", at.ice_speed, H5T_NATIVE_DOUBLE);
+    scalarAttr(root, "ice_thickness", at.ice_thickness, H5T_NATIVE_DOUBLE);
+    scalarAttr(root, "ice_compressive_strength", at.ice_compressive_strength, H5T_NATIVE_DOUBLE);
+    scalarAttr(root, "pile_diameter", at.pile_diameter, H5T_NATIVE_DOUBLE);
+    scalarAttr(root, "pile_mass", at.pile_mass, H5T_NATIVE_DOUBLE);
+    scalarAttr(root, "pile_stiffness", at.pile_stiffness, H5T_NATIVE_DOUBLE);
+    scalarAttr(root, "pile_damping_ratio", at.pile_damping_ratio, H5T_NATIVE_DOUBLE);
+    scalarAttr(root, "pile_natural_frequency_hz", at.pile_natural_frequency_hz, H5T_NATIVE_DOUBLE);
+    check(H5Fflush(m.file, H5F_SCOPE_GLOBAL), "flush");
+    m.reserve = SpaceReserve(path + ".reserve");
+  } catch (const std::exception& e) {
+    m.close();
+    // A file this writer created and could not complete is no history: it
+    // must not block the next run in the folder.
+    if (!resume) std::remove(path.c_str());
+    throw std::runtime_error(std::string(resume ? "cannot continue the history file "
+                                                : "cannot create the history file ") +
+                             path + ": " + e.what());
   }
-  hid_t root = m.file;
-  stringAttr(root, "icedem_version", at.version);
-  stringAttr(root, "config", at.config);
-  stringAttr(root, "case_name", at.case_name);
-  stringAttr(root, "failure_model", at.failure_model);
-  scalarAttr(root, "rank_count", at.rank_count, H5T_NATIVE_INT64);
-  scalarAttr(root, "pile_fixed", at.pile_fixed, H5T_NATIVE_INT64);
-  scalarAttr(root, "particles", at.particles, H5T_NATIVE_INT64);
-  scalarAttr(root, "bonds", at.bonds, H5T_NATIVE_INT64);
-  scalarAttr(root, "time_step", at.time_step, H5T_NATIVE_DOUBLE);
-  scalarAttr(root, "sample_interval", at.sample_interval, H5T_NATIVE_DOUBLE);
-  scalarAttr(root, "ice_speed", at.ice_speed, H5T_NATIVE_DOUBLE);
-  scalarAttr(root, "ice_thickness", at.ice_thickness, H5T_NATIVE_DOUBLE);
-  scalarAttr(root, "ice_compressive_strength", at.ice_compressive_strength, H5T_NATIVE_DOUBLE);
-  scalarAttr(root, "pile_diameter", at.pile_diameter, H5T_NATIVE_DOUBLE);
-  scalarAttr(root, "pile_mass", at.pile_mass, H5T_NATIVE_DOUBLE);
-  scalarAttr(root, "pile_stiffness", at.pile_stiffness, H5T_NATIVE_DOUBLE);
-  scalarAttr(root, "pile_damping_ratio", at.pile_damping_ratio, H5T_NATIVE_DOUBLE);
-  scalarAttr(root, "pile_natural_frequency_hz", at.pile_natural_frequency_hz, H5T_NATIVE_DOUBLE);
-  H5Fflush(m.file, H5F_SCOPE_GLOBAL);
 }
 
 HistoryWriter::~HistoryWriter() {
-  try {
-    flush();
-  } catch (...) {
-  }
-  Impl& m = *m_impl;
-  for (int c = 0; c < kNumColumns; ++c) H5Dclose(m.dsets[c]);
-  if (m.group >= 0) H5Gclose(m.group);
-  if (m.file >= 0) H5Fclose(m.file);
+  flush();
+  m_impl->close();
+}
+
+void HistoryWriter::fail(const std::string& why) {
+  m_error = why;
+  m_buffer.clear();
 }
 
 void HistoryWriter::append(const HistorySample& s) {
+  if (!m_error.empty()) return;
   m_buffer.push_back(s);
-  if (m_buffer.size() >= 256) flush();
+  const double since =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - m_last_flush).count();
+  if (m_buffer.size() >= 256 || since >= kFlushSeconds) flush();
 }
 
 void HistoryWriter::flush() {
-  if (m_buffer.empty()) return;
+  m_last_flush = std::chrono::steady_clock::now();
+  if (m_buffer.empty() || !m_error.empty()) return;
   Impl& m = *m_impl;
   const hsize_t add = m_buffer.size();
   const hsize_t start = static_cast<hsize_t>(m_rows), total = start + add;
-  std::vector<double> dv(add);
-  std::vector<int64_t> iv(add);
-  for (int c = 0; c < kNumColumns; ++c) {
-    check(H5Dset_extent(m.dsets[c], &total), "extend");
-    hid_t fspace = H5Dget_space(m.dsets[c]);
-    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &add, nullptr);
-    hid_t mspace = H5Screate_simple(1, &add, nullptr);
-    if (kColumns[c].integer) {
-      for (hsize_t k = 0; k < add; ++k) iv[k] = intColumn(m_buffer[k], c);
-      check(H5Dwrite(m.dsets[c], H5T_NATIVE_INT64, mspace, fspace, H5P_DEFAULT, iv.data()),
-            "write");
-    } else {
-      for (hsize_t k = 0; k < add; ++k) dv[k] = realColumn(m_buffer[k], c);
-      check(H5Dwrite(m.dsets[c], H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, dv.data()),
-            "write");
+  // Room first: the rows, a new chunk per column, and the reserve.
+  const double need =
+      static_cast<double>(add) * kNumColumns * 8.0 + kNumColumns * 8.0 * 1024.0 + kReserveBytes;
+  const double free = freeBytes(folderOf(m_path));
+  if (free >= 0.0 && free < need) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "%.3g MB free, a write needs %.3g MB (its rows and 1 MB to spare)", free / 1e6,
+                  need / 1e6);
+    fail("no room for the history in " + m_path + ": " + buf);
+    return;
+  }
+  try {
+    std::vector<double> dv(add);
+    std::vector<int64_t> iv(add);
+    for (int c = 0; c < kNumColumns; ++c) {
+      check(H5Dset_extent(m.dsets[c], &total), "extend");
+      h5::Handle fspace(checkId(H5Dget_space(m.dsets[c]), "space"));
+      check(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, &start, nullptr, &add, nullptr),
+            "select");
+      h5::Handle mspace(checkId(H5Screate_simple(1, &add, nullptr), "space"));
+      if (kColumns[c].integer) {
+        for (hsize_t k = 0; k < add; ++k) iv[k] = intColumn(m_buffer[k], c);
+        check(H5Dwrite(m.dsets[c], H5T_NATIVE_INT64, mspace.get(), fspace.get(), H5P_DEFAULT,
+                       iv.data()),
+              "write");
+      } else {
+        for (hsize_t k = 0; k < add; ++k) dv[k] = realColumn(m_buffer[k], c);
+        check(H5Dwrite(m.dsets[c], H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT,
+                       dv.data()),
+              "write");
+      }
     }
-    H5Sclose(mspace);
-    H5Sclose(fspace);
+    check(H5Fflush(m.file, H5F_SCOPE_GLOBAL), "flush");
+  } catch (const std::exception& e) {
+    fail("cannot write the history " + m_path + ": " + e.what());
+    // Closed now, with the reserve's room: what HDF5 holds dirty goes to
+    // disk if it can, and the library is left in a clean state.
+    m.close();
+    return;
   }
   m_rows = static_cast<int64_t>(total);
+  m_last_time = m_buffer.back().time;
   m_buffer.clear();
-  H5Fflush(m.file, H5F_SCOPE_GLOBAL);
 }
 
 }  // namespace icedem

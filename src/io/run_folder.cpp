@@ -1,6 +1,8 @@
 #include "icedem/io/run_folder.hpp"
 
+#include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <system_error>
 #include <vector>
 
@@ -62,11 +64,44 @@ RunFolderContents inspectRunFolder(const std::string& dir) {
   return c;
 }
 
+std::string unsafeToClear(const std::string& dir) {
+  const fs::path d(dir);
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(d, ec);
+  for (const char* sub : {"checkpoints", "snapshots"}) {
+    const fs::path p = d / sub;
+    if (!fs::is_symlink(p, ec)) continue;
+    const fs::path target = fs::weakly_canonical(p, ec);
+    // Inside the run folder a link deletes nothing of anyone else.
+    const auto rel = target.lexically_relative(root);
+    if (!ec && !rel.empty() && *rel.begin() != "..") continue;
+    return (p.string() + " is a symbolic link to " + target.string() +
+            ", outside the run folder: --overwrite deletes files inside the run folder only; "
+            "remove the link, or clear or choose the folder yourself");
+  }
+  return std::string();
+}
+
+std::string exitStatusPath(const std::string& dir) {
+  return (fs::path(dir) / "exit_status").string();
+}
+
+void writeExitStatus(const std::string& dir, int code, const std::string& why) {
+  const std::string path = exitStatusPath(dir);
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) return;
+  const bool ok = std::fprintf(f, "%d %s\n", code, why.c_str()) > 0;
+  // A status that could not be written whole is no status (a full disk).
+  if ((std::fclose(f) != 0 || !ok)) std::remove(path.c_str());
+}
+
 void clearRunFolder(const std::string& dir) {
+  const std::string unsafe = unsafeToClear(dir);
+  if (!unsafe.empty()) throw std::runtime_error(unsafe);
   const fs::path d(dir);
   std::vector<fs::path> doomed = matching(d / "checkpoints", &CheckpointWriter::isFileName);
   for (const fs::path& p : matching(d / "snapshots", isSnapshot)) doomed.push_back(p);
-  for (const char* name : {"history.h5", "snapshots.xdmf"}) {
+  for (const char* name : {"history.h5", "history.h5.reserve", "snapshots.xdmf", "exit_status"}) {
     std::error_code ec;
     if (fs::exists(d / name, ec)) doomed.push_back(d / name);
   }

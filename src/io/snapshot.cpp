@@ -10,8 +10,10 @@
 #include <stdexcept>
 
 #include "checkpoint_hdf5.hpp"
+#include "icedem/io/output_error.hpp"
 #include "icedem/physics/bond_state.hpp"
 #include "icedem/simulation.hpp"
+#include "space_reserve.hpp"
 
 namespace icedem {
 
@@ -107,64 +109,96 @@ void SnapshotWriter::write(Simulation& sim) {
   const hsize_t rows = static_cast<hsize_t>(total);
 
   const std::string path = m_dir + "/" + fileName(index), tmp = path + ".tmp";
-  {
-    h5::Handle f = h5::createParallel(tmp);
-    const hid_t r = f.get();
-    h5::stringAttr(r, "icedem_version", ICEDEM_VERSION);
-    h5::stringAttr(r, "case_name", sim.config().case_.name);
-    h5::doubleAttr(r, "time", sim.time());
-    h5::int64Attr(r, "step", sim.stepIndex());
-    h5::int64Attr(r, "index", index);
-    h5::int64Attr(r, "particles", total);
-    const size_t un = static_cast<size_t>(n);
-    std::vector<float> v3(un * 3), v1(un);
-    std::vector<int32_t> i1(un);
-    auto vec3 = [&](const std::vector<double>& a, const std::vector<double>& b,
-                    const std::vector<double>& c) {
-      for (size_t k = 0; k < un; ++k) {
-        const size_t i = static_cast<size_t>(order[k]);
-        v3[3 * k] = static_cast<float>(a[i]);
-        v3[3 * k + 1] = static_cast<float>(b[i]);
-        v3[3 * k + 2] = static_cast<float>(c[i]);
-      }
-    };
-    vec3(h.x, h.y, h.z);
-    h5::writeRows(r, "position", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, rows, 3, runs, v3.data());
-    vec3(h.vx, h.vy, h.vz);
-    h5::writeRows(r, "velocity", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, rows, 3, runs, v3.data());
-    // Intact bonds, and the mean damage of the particle's bonds (a broken
-    // bond counts as damage 1; 0 for a particle that never had a bond).
-    for (size_t k = 0; k < un; ++k) {
-      const size_t i = static_cast<size_t>(order[k]);
-      int intact = 0, bonds = 0;
-      double dsum = 0.0;
-      for (size_t s = 0; s < static_cast<size_t>(kMaxBonds); ++s) {
-        const size_t slot = i * kMaxBonds + s;
-        const int32_t st = h.bond_status[slot];
-        if (st == kBondIntact) {
-          ++intact;
-          ++bonds;
-          dsum += h.damage[slot];
-        } else if (st == kBondBroken) {
-          ++bonds;
-          dsum += 1.0;
-        }
-      }
-      i1[k] = intact;
-      v1[k] = bonds > 0 ? static_cast<float>(dsum / bonds) : 0.0f;
-    }
-    h5::writeRows(r, "intact_bonds", H5T_STD_I32LE, H5T_NATIVE_INT32, rows, 0, runs, i1.data());
-    h5::writeRows(r, "mean_damage", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, rows, 0, runs, v1.data());
-    for (size_t k = 0; k < un; ++k)
-      v1[k] = static_cast<float>(h.contact_force[static_cast<size_t>(order[k])]);
-    h5::writeRows(r, "contact_force", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, rows, 0, runs, v1.data());
-    h5::writeRows(r, "gid", H5T_STD_I64LE, H5T_NATIVE_INT64, rows, 0, runs, gids.data());
-    for (size_t k = 0; k < un; ++k)
-      i1[k] = (h.flags[static_cast<size_t>(order[k])] & kFlagBoundary) ? 1 : 0;
-    h5::writeRows(r, "boundary", H5T_STD_I32LE, H5T_NATIVE_INT32, rows, 0, runs, i1.data());
-  }
-  m_comm.barrier();
+  // Room first (rank 0 looks, all get the verdict): 48 bytes a particle.
   std::string err;
+  if (m_comm.isRoot()) {
+    const double need = 48.0 * static_cast<double>(total) + 1.0e6, free = freeBytes(m_dir);
+    if (free >= 0.0 && free < need) {
+      char buf[120];
+      std::snprintf(buf, sizeof buf, ": it needs %.3g MB, %.3g MB are free there", need / 1e6,
+                    free / 1e6);
+      err = "no room for the snapshot " + path + buf;
+    }
+  }
+  m_comm.broadcast(err, 0);
+  if (!err.empty()) throw OutputError(err);
+  // Room for the close (space_reserve.hpp); the writer's .tmp sweep removes a stale one.
+  SpaceReserve reserve;
+  if (m_comm.isRoot()) reserve = SpaceReserve(path + ".reserve.tmp");
+  h5::AgreedSteps steps(m_comm);
+  {
+    h5::Handle f;
+    steps.step([&] { f = h5::createParallel(tmp); });
+    if (!steps.failed())
+      steps.step([&] {
+        const hid_t r = f.get();
+        h5::stringAttr(r, "icedem_version", ICEDEM_VERSION);
+        h5::stringAttr(r, "case_name", sim.config().case_.name);
+        h5::doubleAttr(r, "time", sim.time());
+        h5::int64Attr(r, "step", sim.stepIndex());
+        h5::int64Attr(r, "index", index);
+        h5::int64Attr(r, "particles", total);
+        const size_t un = static_cast<size_t>(n);
+        std::vector<float> v3(un * 3), v1(un);
+        std::vector<int32_t> i1(un);
+        auto vec3 = [&](const std::vector<double>& a, const std::vector<double>& b,
+                        const std::vector<double>& c) {
+          for (size_t k = 0; k < un; ++k) {
+            const size_t i = static_cast<size_t>(order[k]);
+            v3[3 * k] = static_cast<float>(a[i]);
+            v3[3 * k + 1] = static_cast<float>(b[i]);
+            v3[3 * k + 2] = static_cast<float>(c[i]);
+          }
+        };
+        vec3(h.x, h.y, h.z);
+        h5::writeRows(r, "position", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, rows, 3, runs, v3.data());
+        vec3(h.vx, h.vy, h.vz);
+        h5::writeRows(r, "velocity", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, rows, 3, runs, v3.data());
+        // Intact bonds, and the mean damage of the particle's bonds (a broken
+        // bond counts as damage 1; 0 for a particle that never had a bond).
+        for (size_t k = 0; k < un; ++k) {
+          const size_t i = static_cast<size_t>(order[k]);
+          int intact = 0, bonds = 0;
+          double dsum = 0.0;
+          for (size_t s = 0; s < static_cast<size_t>(kMaxBonds); ++s) {
+            const size_t slot = i * kMaxBonds + s;
+            const int32_t st = h.bond_status[slot];
+            if (st == kBondIntact) {
+              ++intact;
+              ++bonds;
+              dsum += h.damage[slot];
+            } else if (st == kBondBroken) {
+              ++bonds;
+              dsum += 1.0;
+            }
+          }
+          i1[k] = intact;
+          v1[k] = bonds > 0 ? static_cast<float>(dsum / bonds) : 0.0f;
+        }
+        h5::writeRows(r, "intact_bonds", H5T_STD_I32LE, H5T_NATIVE_INT32, rows, 0, runs, i1.data());
+        h5::writeRows(r, "mean_damage", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, rows, 0, runs, v1.data());
+        for (size_t k = 0; k < un; ++k)
+          v1[k] = static_cast<float>(h.contact_force[static_cast<size_t>(order[k])]);
+        h5::writeRows(r, "contact_force", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, rows, 0, runs,
+                      v1.data());
+        h5::writeRows(r, "gid", H5T_STD_I64LE, H5T_NATIVE_INT64, rows, 0, runs, gids.data());
+        for (size_t k = 0; k < un; ++k)
+          i1[k] = (h.flags[static_cast<size_t>(order[k])] & kFlagBoundary) ? 1 : 0;
+        h5::writeRows(r, "boundary", H5T_STD_I32LE, H5T_NATIVE_INT32, rows, 0, runs, i1.data());
+      });
+    reserve.release();
+    const bool closed = f.close();
+    steps.check(closed, closed ? std::string() : "closing the file: " + h5::errorText());
+  }
+  if (steps.failed()) {
+    const std::string why = steps.firstError();
+    if (m_comm.isRoot()) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+    }
+    m_comm.barrier();
+    throw OutputError("cannot write the snapshot " + path + ": " + why);
+  }
   if (m_comm.isRoot()) {
     std::error_code ec;
     fs::rename(tmp, path, ec);
@@ -186,7 +220,7 @@ void SnapshotWriter::write(Simulation& sim) {
     }
   }
   m_comm.broadcast(err, 0);
-  if (!err.empty()) throw std::runtime_error(err);
+  if (!err.empty()) throw OutputError(err);
   ++m_written;
   m_seconds += Communicator::wtime() - t0;
 }

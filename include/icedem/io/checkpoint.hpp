@@ -8,7 +8,9 @@
 ///
 /// A checkpoint is written to `ckpt_X.h5.tmp` by all ranks (MPI-IO,
 /// collective), closed, and renamed by rank 0: a file with the final name is
-/// always complete. The last `output.checkpoint_keep` are kept.
+/// always complete. The last `output.checkpoint_keep` are kept. Every
+/// dataset and the header carry a checksum, verified on reading: a file
+/// whose bytes changed on disk is refused, never continued.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -30,7 +32,9 @@ class CheckpointError : public std::runtime_error {
 
 /// Layout version of checkpoint files (root attribute `format_version`).
 /// Raise it whenever a dataset is added, removed or changes meaning.
-constexpr int64_t kCheckpointFormatVersion = 1;
+/// Version 2 added the checksums; version 1 files are still read, unverified.
+constexpr int64_t kCheckpointFormatVersion = 2;
+constexpr int64_t kCheckpointOldestReadable = 1;
 
 /// FNV-1a 64-bit hash of the configuration's TOML (toTomlString) with the
 /// keys that may legitimately differ on a restart normalised: time.end_time,
@@ -45,15 +49,27 @@ struct CheckpointInfo {
   int64_t format_version = 0;
   std::string icedem_version;
   int64_t step = 0;
-  double time = 0.0;  ///< [s] = step * dt
+  double time = 0.0;       ///< [s] = step * dt
+  double time_step = 0.0;  ///< [s] dt of the run that wrote it
   int64_t failures_total = 0, failures_since_sample = 0;
-  int64_t rank_count = 0;          ///< ranks that wrote it
-  int64_t particles = 0;           ///< N: rows of every particle dataset
-  std::string config;              ///< resolved configuration (TOML) of the run
-  uint64_t config_hash = 0;        ///< configHash of that configuration
-  std::vector<double> pile_state;  ///< Pile::pack()
-  std::vector<double> cuts;        ///< slab cuts, rank_count + 1 values
+  int64_t rank_count = 0;           ///< ranks that wrote it
+  int64_t particles = 0;            ///< N: rows of every particle dataset
+  std::string config;               ///< resolved configuration (TOML) of the run
+  uint64_t config_hash = 0;         ///< configHash of that configuration
+  std::vector<double> pile_state;   ///< Pile::pack()
+  std::vector<double> cuts;         ///< slab cuts, rank_count + 1 values
+  bool checksummed = false;         ///< format 2: the checksums below are verified
+  std::vector<uint64_t> checksums;  ///< of each particle dataset, in field order
 };
+
+/// A checkpoint read and verified: its header and this rank's block of particles.
+struct LoadedCheckpoint {
+  CheckpointInfo info;
+  ParticleStore particles;
+};
+
+/// Bytes of a checkpoint of `particles` elements (state rows and metadata).
+double checkpointBytes(int64_t particles);
 
 /// Writes the checkpoints of one run.
 class CheckpointWriter {
@@ -66,7 +82,9 @@ class CheckpointWriter {
   CheckpointWriter(std::string dir, int keep, const Communicator& comm, int64_t current_step = 0);
 
   /// Collective: writes the state of `sim` at its current step; returns the
-  /// final path. Throws std::runtime_error if the file cannot be written.
+  /// final path. If the file cannot be written (no room for it: checked
+  /// first, or a write that fails) every rank throws OutputError together;
+  /// the `.tmp` is removed and the earlier checkpoints stay.
   std::string write(Simulation& sim);
 
   int64_t written() const { return m_written; }
@@ -98,6 +116,12 @@ std::vector<std::string> listCheckpoints(const std::string& dir);
 /// Throws CheckpointError if there is none.
 std::string resolveCheckpointPath(const std::string& path_or_dir);
 
+/// The checkpoints a command-line argument offers, best first: a file is
+/// itself (`*named_file` true); a folder gives its complete checkpoints,
+/// newest first (a restart falls back to an older one that verifies).
+/// Throws CheckpointError for a folder without any.
+std::vector<std::string> checkpointCandidates(const std::string& path_or_dir, bool* named_file);
+
 /// Collective: opens the checkpoint and reads everything but the particles.
 /// Refuses (CheckpointError) a file that is missing, truncated, not HDF5,
 /// of another format_version, or lacks a dataset. Every rank gets the same
@@ -111,12 +135,21 @@ void checkCheckpointFits(const CheckpointInfo& info, const Config& c, int64_t pa
                          bool force);
 
 /// Collective: reads this rank's block of gids [N r/P, N (r+1)/P) of every
-/// particle dataset into `store` (owned = the block, no ghosts).
+/// particle dataset into `store` (owned = the block, no ghosts), and
+/// verifies each dataset's checksum over all ranks: CheckpointError names
+/// the first dataset that differs.
 void readCheckpointParticles(const CheckpointInfo& info, const Communicator& comm,
                              ParticleStore& store);
+
+/// Collective: readCheckpointInfo and readCheckpointParticles.
+LoadedCheckpoint loadCheckpoint(const std::string& path, const Communicator& comm);
 
 /// Collective, before Simulation::setup(): reads `info`'s particles into the
 /// simulation and restores step, counters, pile and cuts.
 void restoreCheckpoint(Simulation& sim, const CheckpointInfo& info);
+/// The same from a checkpoint already loaded (its particles are moved in);
+/// the step is `step` (the checkpoint's, unless a restart with another
+/// time step renumbers it).
+void restoreCheckpoint(Simulation& sim, LoadedCheckpoint& ck, int64_t step);
 
 }  // namespace icedem

@@ -2,7 +2,12 @@
 /// \file history_writer.hpp
 /// The load and vibration history (docs/output-format.md): one row per
 /// sample, appended to extendible datasets; written by rank 0 only, flushed
-/// regularly so a killed run keeps what it had computed.
+/// every 256 rows and at least every kFlushSeconds of wall time, so a killed
+/// run keeps what it had computed. A write that cannot be done (a full disk)
+/// is never begun: each flush first checks the free space, and after a
+/// failure the writer writes nothing more, so the rows already on disk stay
+/// readable; the run stops on error() (OutputControl).
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -33,24 +38,43 @@ std::string storedHistoryConfig(const std::string& path);
 
 class HistoryWriter {
  public:
+  /// Wall time between flushes at most [s].
+  static constexpr double kFlushSeconds = 2.0;
+  /// Free space a flush leaves at least [bytes]: far more than a flush
+  /// writes (a few chunks and their index), so HDF5 never meets a full disk.
+  static constexpr double kReserveBytes = 1 << 20;
+
   /// Creates `path` (truncating), or with `resume_time` >= 0 opens it and
   /// drops the rows after resume_time (a restart continues without
-  /// duplicated or missing samples).
+  /// duplicated or missing samples). Throws std::runtime_error (one line:
+  /// the file and the cause) if it cannot; a file it created is removed then.
   HistoryWriter(const std::string& path, const HistoryAttributes& attrs, double resume_time = -1.0);
   ~HistoryWriter();
   HistoryWriter(const HistoryWriter&) = delete;
   HistoryWriter& operator=(const HistoryWriter&) = delete;
 
   void append(const HistorySample& s);
-  /// Writes buffered rows and flushes the file.
+  /// Writes buffered rows and flushes the file (nothing after a failure).
   void flush();
   int64_t rows() const { return m_rows + static_cast<int64_t>(m_buffer.size()); }
+  /// Rows on disk.
+  int64_t rowsWritten() const { return m_rows; }
+  /// Time of the last row on disk [s] (-1: none).
+  double lastTimeWritten() const { return m_last_time; }
+  /// Why the history stopped being written; empty while it is fine.
+  const std::string& error() const { return m_error; }
 
  private:
+  void fail(const std::string& why);
+
   struct Impl;
   std::unique_ptr<Impl> m_impl;
+  std::string m_path;
   std::vector<HistorySample> m_buffer;
   int64_t m_rows = 0;
+  double m_last_time = -1.0;
+  std::string m_error;
+  std::chrono::steady_clock::time_point m_last_flush;
 };
 
 }  // namespace icedem

@@ -25,8 +25,23 @@ struct RunFolderContents {
 /// The run results in `dir` (nothing when the folder does not exist).
 RunFolderContents inspectRunFolder(const std::string& dir);
 
-/// Removes the run results of `dir` (the files listed above, none other).
+/// Why `--overwrite` must not clear `dir`: a results folder of it
+/// (checkpoints/, snapshots/) is a symbolic link leading out of `dir`, so
+/// clearing would delete files elsewhere. Empty when clearing is safe.
+std::string unsafeToClear(const std::string& dir);
+
+/// Removes the run results of `dir` (the files listed above and the exit
+/// status file, none other). Throws (and removes nothing) where
+/// unsafeToClear says so.
 void clearRunFolder(const std::string& dir);
+
+/// `OUT/exit_status`: the exit code of the run's last end ("3 ..." after a
+/// signal), written by rank 0, so that a job script sees the ranks' code
+/// where the launcher reports its own (mpirun returns 1 when it was
+/// signalled itself). Removed when a run starts.
+std::string exitStatusPath(const std::string& dir);
+/// Writes `code` and `why` on one line (best effort: a full disk may refuse).
+void writeExitStatus(const std::string& dir, int code, const std::string& why);
 
 /// Why a fresh run into `dir` holding `c` is refused, and the three ways on
 /// (the text after "--out = DIR: " of the one-line error).
