@@ -148,14 +148,39 @@ void HcpLattice::generate(double xlo, double xhi, ParticleStore& store) const {
   }
 }
 
-void HcpLattice::countAll(int64_t& bonds, int64_t& boundary) const {
+namespace {
+/// Bond slots and boundary elements of the particles of `lat` with centre x in [xlo, xhi).
+void countWindow(const HcpLattice& lat, double xlo, double xhi, int64_t& slots, int64_t& boundary) {
   ParticleStore s;
-  generate(-1e300, 1e300, s);
-  int64_t slots = 0;
-  boundary = 0;
+  lat.generate(xlo, xhi, s);
   for (int i = 0; i < s.nOwned(); ++i) {
     for (int b = 0; b < kMaxBonds; ++b) slots += s.bond_status[i * kMaxBonds + b] == kBondIntact;
     boundary += (s.flags[i] & kFlagBoundary) != 0;
+  }
+}
+}  // namespace
+
+void HcpLattice::countAll(int64_t& bonds, int64_t& boundary) const {
+  // Centres lie on multiples of D/2 in x, and each (row, layer) has one
+  // centre in any window of width D: a window of columns far from both x
+  // edges (partners are at most 2 columns away; the x- boundary rows are the
+  // first nb) holds the same particles, bonds and flags as any other. So the
+  // sheet is counted as its two ends plus M copies of one middle window,
+  // never built whole. Window edges sit D/4 off the centres: no rounding tie.
+  int64_t slots = 0;
+  boundary = 0;
+  const int middle = m_nx - m_nb - 8;
+  if (middle < 1) {
+    countWindow(*this, -1e300, 1e300, slots, boundary);
+  } else {
+    const double xa = xMin() + (m_nb + 4.25) * m_d;
+    const double xb = xa + static_cast<double>(middle) * m_d;
+    int64_t s_mid = 0, b_mid = 0;
+    countWindow(*this, -1e300, xa, slots, boundary);
+    countWindow(*this, xa, xa + m_d, s_mid, b_mid);
+    countWindow(*this, xb, 1e300, slots, boundary);
+    slots += s_mid * middle;
+    boundary += b_mid * middle;
   }
   bonds = slots / 2;
 }

@@ -17,10 +17,13 @@
 #include "icedem/comm/communicator.hpp"
 #include "icedem/config.hpp"
 #include "icedem/io/checkpoint.hpp"
+#include "icedem/io/output_error.hpp"
 
 int main(int argc, char** argv) {
   icedem::MpiSession mpi(&argc, &argv);
   const icedem::Communicator comm = icedem::Communicator::world();
+  // Every HDF5 failure is reported as one line by the code that met it.
+  icedem::silenceHdf5Errors();
 #ifdef _OPENMP
   // Ranks sharing a node share its cores: unless told otherwise, each rank
   // takes its share, so 2 ranks on 2 cores do not run 4 spinning threads.
@@ -33,11 +36,18 @@ int main(int argc, char** argv) {
   CLI::App app{"icedem: discrete element simulation of level ice crushing against a monopile"};
   app.require_subcommand(1);
   icedem::CommandOptions opt;
+  // One value per --set: `run --set k=v CASE` leaves CASE to the positional.
+  auto setOption = [&opt](CLI::App* cmd) {
+    cmd->add_option("--set", opt.overrides, "override a key: section.key=value (repeatable)")
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  };
 
   CLI::App* run = app.add_subcommand("run", "run a case");
   run->add_option("case", opt.case_path, "case file (TOML)")->required();
   run->add_option("--out", opt.out_dir, "output folder (history.h5, checkpoints, snapshots)");
-  run->add_option("--set", opt.overrides, "override a key: section.key=value (repeatable)");
+  setOption(run);
   run->add_option("--end-time", opt.end_time, "shorten or extend the run [s]");
   run->add_option("--restart", opt.restart,
                   "continue from this checkpoint (a file, or a run folder: its latest)");
@@ -62,7 +72,7 @@ int main(int argc, char** argv) {
 
   CLI::App* info = app.add_subcommand("info", "describe a case without running it");
   info->add_option("case", opt.case_path, "case file (TOML)")->required();
-  info->add_option("--set", opt.overrides, "override a key: section.key=value (repeatable)");
+  setOption(info);
   info->add_option("--end-time", opt.end_time, "end time [s]");
   info->add_flag("--json", opt.json, "machine-readable output");
 
@@ -73,7 +83,7 @@ int main(int argc, char** argv) {
 
   CLI::App* bench = app.add_subcommand("bench", "benchmark a case: particle-steps per second");
   bench->add_option("case", opt.case_path, "case file (TOML)")->required();
-  bench->add_option("--set", opt.overrides, "override a key: section.key=value (repeatable)");
+  setOption(bench);
   bench->add_option("--steps", opt.bench_steps, "timed steps (after the setup)");
   bench->add_option("--backend", opt.backend, "cpu or cuda");
 
@@ -85,6 +95,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    icedem::checkCommandOptions(opt);
     if (*run) return icedem::commandRun(opt, comm);
     if (*restart) {
       if (restart->count("--out") == 0) opt.out_dir.clear();
@@ -104,6 +115,10 @@ int main(int argc, char** argv) {
     // Likewise: rank 0 checked the checkpoint and told every rank.
     if (comm.isRoot()) std::fprintf(stderr, "icedem: error: %s\n", e.what());
     return 2;
+  } catch (const icedem::OutputError& e) {
+    // Every rank agreed that an output cannot be written; files are closed.
+    if (comm.isRoot()) std::fprintf(stderr, "icedem: error: %s\n", e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "icedem: error on rank %d: %s\n", comm.rank(), e.what());
     std::fflush(stderr);

@@ -4,13 +4,16 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <sstream>
 
 #include "icedem/config.hpp"
 #include "icedem/hcp_lattice.hpp"
+#include "icedem/input_limits.hpp"
 #include "icedem/io/checkpoint.hpp"
 #include "icedem/io/history_writer.hpp"
+#include "icedem/io/output_error.hpp"
 #include "icedem/io/run_folder.hpp"
 #include "icedem/io/snapshot.hpp"
 #include "icedem/model_parameters.hpp"
@@ -21,41 +24,58 @@ namespace icedem {
 
 namespace {
 
-Config loadCase(const CommandOptions& o) {
-  std::vector<std::string> ov = o.overrides;
-  if (o.end_time >= 0.0) {
+/// The overrides of the command line: --end-time (checked), --backend.
+std::vector<std::string> optionOverrides(const CommandOptions& o) {
+  std::vector<std::string> ov;
+  if (!o.end_time.empty()) {
     std::ostringstream os;
     os.precision(17);
-    os << "time.end_time=" << o.end_time;
+    os << "time.end_time=" << std::strtod(o.end_time.c_str(), nullptr);
     ov.push_back(os.str());
   }
   if (!o.backend.empty()) ov.push_back("run.backend=" + o.backend);
+  return ov;
+}
+
+Config loadCase(const CommandOptions& o) {
+  checkCaseFile(o.case_path);
+  std::vector<std::string> ov = o.overrides;
+  for (const std::string& s : optionOverrides(o)) ov.push_back(s);
   return loadConfig(o.case_path, ov);
 }
 
-/// physics.md §7: the sheet must outlast the run, L >= V t_end + 2 Dp.
-std::string lengthWarning(const Config& c) {
-  const double need = c.ice.speed * c.time.end_time + 2.0 * c.pile.diameter;
-  if (c.ice.length >= need) return "";
-  std::ostringstream os;
-  os << "warning: ice.length = " << c.ice.length << " m is shorter than V t_end + 2 Dp = " << need
-     << " m: the sheet's x- boundary rows reach the pile before the end of the run";
-  return os.str();
+/// What no key's range catches (input_limits.hpp), on every rank alike:
+/// refusals before anything is allocated; the warnings for rank 0 to print.
+std::vector<std::string> checkCase(const Config& c, const Communicator& comm) {
+  const ModelParameters m = deriveModel(c);
+  checkInputLimits(c, m);
+  // The smallest share over the ranks: every rank decides the same.
+  checkMemory(c, comm.size(), comm.minAll(availableBytesPerRank(comm.localSize())));
+  return inputWarnings(c, m);
 }
 
-/// Bytes of state and work arrays per particle (owned), for the estimate.
-double bytesPerParticle() {
-  return kParticleRecordWords * 8.0 + kMaxBonds * 4.0 + kMaxNeighbors * 4.0 + 4 + 10 * 8.0 +
-         4 * 4.0;
+void printWarnings(const std::vector<std::string>& w, const Communicator& comm) {
+  if (!comm.isRoot()) return;
+  for (const std::string& line : w) std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
 }
 
 // ---------------------------------------------------------------------------
 // Checkpoints, snapshots and the stop signals of a run.
 
-/// Set by SIGTERM / SIGUSR1 (what SLURM sends before a job's time ends).
+/// Set by SIGTERM / SIGUSR1 (what SLURM sends before a job's time ends) and
+/// SIGINT (Ctrl-C): all three checkpoint and stop.
 volatile std::sig_atomic_t g_stop_signal = 0;
 
-extern "C" void onStopSignal(int sig) { g_stop_signal = sig; }
+extern "C" void onStopSignal(int sig) {
+  // A second Ctrl-C while the first is being honoured ends the run at once.
+  if (sig == SIGINT && g_stop_signal != 0) {
+    std::signal(SIGINT, SIG_DFL);
+    std::raise(SIGINT);
+    return;
+  }
+  g_stop_signal = sig;
+}
 
 void installStopHandlers() {
   struct sigaction sa {};
@@ -64,6 +84,7 @@ void installStopHandlers() {
   sa.sa_flags = SA_RESTART;
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGUSR1, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
 }
 
 /// The output hook of a run: snapshots when due, checkpoints every
@@ -76,7 +97,7 @@ class OutputControl {
   static constexpr int64_t kAgreeEvery = 10;
 
   OutputControl(Simulation& sim, const std::string& out_dir, bool quiet)
-      : m_comm(sim.comm()), m_quiet(quiet), m_wall_start(Communicator::wtime()) {
+      : m_comm(sim.comm()), m_out(out_dir), m_quiet(quiet), m_wall_start(Communicator::wtime()) {
     const OutputConfig& oc = sim.config().output;
     m_ckpt_steps = oc.checkpoint_steps;
     m_ckpt_seconds = oc.checkpoint_minutes * 60.0;
@@ -105,10 +126,11 @@ class OutputControl {
     bool due = m_ckpt_steps > 0 && step % m_ckpt_steps == 0;
     bool stop = false;
     if (due || step % kAgreeEvery == 0) {
-      std::vector<double> v = {g_stop_signal != 0 ? 1.0 : 0.0,
-                               Communicator::wtime() - m_wall_start};
+      std::vector<double> v = {g_stop_signal != 0 ? 1.0 : 0.0, Communicator::wtime() - m_wall_start,
+                               historyFailed(sim) ? 1.0 : 0.0};
       m_comm.maxAll(v);
       stop = v[0] > 0.0;
+      if (v[2] > 0.0) historyError(sim);
       if (m_ckpt_seconds > 0.0 && v[1] - m_wall_last >= m_ckpt_seconds) due = true;
     }
     if (due || stop) checkpoint(sim);
@@ -126,6 +148,7 @@ class OutputControl {
 
   /// After the run: a last checkpoint at the end, if the case writes any.
   void finish(Simulation& sim) {
+    if (m_comm.anyAll(historyFailed(sim))) historyError(sim);
     if (!m_stopped && (m_ckpt_steps > 0 || m_ckpt_seconds > 0.0) &&
         sim.stepIndex() >= sim.model().steps)
       checkpoint(sim);
@@ -137,8 +160,40 @@ class OutputControl {
   }
 
   bool stoppedBySignal() const { return m_stopped; }
+  /// The checkpoint this run wrote last ("" if none).
+  const std::string& lastCheckpoint() const { return m_last_path; }
 
  private:
+  static bool historyFailed(const Simulation& sim) {
+    return sim.history() && !sim.history()->error().empty();
+  }
+
+  /// Collective, once every rank knows the history failed: stops the run
+  /// (OutputError, exit code 1). No checkpoint now: it would be later than
+  /// the history's last row, and a restart from it would leave a gap; the
+  /// latest checkpoint continues the history exactly.
+  [[noreturn]] void historyError(Simulation& sim) {
+    std::string msg;
+    if (m_comm.isRoot() && sim.history()) {
+      const HistoryWriter& h = *sim.history();
+      char buf[200];
+      if (h.rowsWritten() > 0)
+        std::snprintf(buf, sizeof buf,
+                      "; stopped at t = %.6g s; history.h5 keeps its %lld rows to t = %.6g s",
+                      sim.time(), static_cast<long long>(h.rowsWritten()), h.lastTimeWritten());
+      else
+        std::snprintf(buf, sizeof buf, "; stopped at t = %.6g s; history.h5 holds no row yet",
+                      sim.time());
+      msg = h.error() + buf;
+      const std::vector<std::string> ck = listCheckpoints(m_out + "/checkpoints");
+      msg += ck.empty() ? "; no checkpoint to continue from"
+                        : "; after freeing space, icedem restart " + m_out + " continues from " +
+                              ck.back();
+    }
+    m_comm.broadcast(msg, 0);
+    throw OutputError(msg);
+  }
+
   void snapshot(Simulation& sim) {
     const double t0 = Communicator::wtime();
     m_snap->write(sim);
@@ -148,6 +203,7 @@ class OutputControl {
   void checkpoint(Simulation& sim) {
     if (m_ckpt->lastStep() == sim.stepIndex()) return;
     const std::string path = m_ckpt->write(sim);
+    m_last_path = path;
     sim.addIoTime(m_ckpt->lastSeconds());
     // The next interval starts after this write, on every rank alike.
     m_wall_last = m_comm.maxAll(Communicator::wtime() - m_wall_start);
@@ -158,8 +214,10 @@ class OutputControl {
   }
 
   Communicator m_comm;
+  std::string m_out;
   bool m_quiet;
   double m_wall_start, m_wall_last = 0.0;  ///< [s]; m_wall_last agreed over the ranks
+  std::string m_last_path;
   int64_t m_ckpt_steps = 0;
   double m_ckpt_seconds = 0.0;
   bool m_stopped = false;
@@ -182,7 +240,7 @@ void shareVerdict(std::string refusal, std::string err, const std::string& out_d
   comm.broadcast(refusal, 0);
   comm.broadcast(err, 0);
   if (!refusal.empty()) throw ConfigError("--out", out_dir, refusal);
-  if (!err.empty()) throw std::runtime_error(err);
+  if (!err.empty()) throw OutputError(err);
 }
 
 /// Why continuing checkpoint `info` into `out_dir`, whose history is
@@ -213,17 +271,18 @@ std::string foreignHistory(const std::string& out_dir, const std::filesystem::pa
 /// A restart continues OUT/history.h5. Into a folder without one, it takes a
 /// copy of the checkpoint's run history (or starts an empty one). A history
 /// of another run is refused (foreignHistory).
+/// With `check_only`, only the refusal: nothing is written.
 void prepareHistory(const std::string& out_dir, const CheckpointInfo& info,
-                    const Communicator& comm) {
+                    const Communicator& comm, bool check_only = false) {
   namespace fs = std::filesystem;
   std::string err, refusal;
   if (comm.isRoot()) {
     try {
-      fs::create_directories(out_dir);
       const fs::path target = fs::path(out_dir) / "history.h5";
       if (fs::exists(target)) {
         refusal = foreignHistory(out_dir, target, info);
-      } else {
+      } else if (!check_only) {
+        fs::create_directories(out_dir);
         const std::string run = runFolderOf(info.path);
         const fs::path source = run.empty() ? fs::path() : fs::path(run) / "history.h5";
         if (!source.empty() && fs::exists(source))
@@ -248,6 +307,8 @@ void claimRunFolder(const std::string& out_dir, bool overwrite, const Communicat
       const RunFolderContents c = inspectRunFolder(out_dir);
       if (!c.empty() && !overwrite)
         refusal = occupiedRunFolderMessage(out_dir, c);
+      else if (!c.empty() && !(refusal = unsafeToClear(out_dir)).empty())
+        refusal = "--overwrite: " + refusal;
       else if (!c.empty())
         clearRunFolder(out_dir);
     } catch (const std::exception& e) {
@@ -258,35 +319,115 @@ void claimRunFolder(const std::string& out_dir, bool overwrite, const Communicat
   shareVerdict(refusal, err, out_dir, comm);
 }
 
-/// Resolves a checkpoint argument (file or run folder) on rank 0, for all.
-std::string resolveOnRoot(const std::string& arg, const Communicator& comm) {
-  std::string path, err;
+/// The checkpoint a restart continues, read and verified. A file named on
+/// the command line is used or refused; a folder offers its checkpoints
+/// newest first, and one that does not verify (corrupt, truncated) is
+/// skipped with a warning for the next older one.
+/// `before` sees each candidate's header before its particles are read (the
+/// case's checks: a refusal there is final, no fallback).
+LoadedCheckpoint loadForRestart(const std::string& arg, const Communicator& comm,
+                                const std::function<void(const CheckpointInfo&)>& before) {
+  std::string list, err;
+  bool named = true;
   if (comm.isRoot()) {
     try {
-      path = resolveCheckpointPath(arg);
+      for (const std::string& p : checkpointCandidates(arg, &named)) list += p + "\n";
     } catch (const CheckpointError& e) {
       err = e.what();
     }
   }
   comm.broadcast(err, 0);
   if (!err.empty()) throw CheckpointError(err);
-  comm.broadcast(path, 0);
-  return path;
+  comm.broadcast(list, 0);
+  std::vector<std::string> candidates;
+  std::istringstream is(list);
+  for (std::string line; std::getline(is, line);) candidates.push_back(line);
+  auto load = [&](const std::string& path) {
+    LoadedCheckpoint ck;
+    ck.info = readCheckpointInfo(path, comm);
+    before(ck.info);
+    readCheckpointParticles(ck.info, comm, ck.particles);
+    return ck;
+  };
+  if (candidates.size() == 1) return load(candidates[0]);
+  std::string newest;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    try {
+      return load(candidates[k]);
+    } catch (const CheckpointError& e) {
+      if (newest.empty()) newest = e.what();
+      if (comm.isRoot() && k + 1 < candidates.size())
+        std::printf("warning: %s; continuing from the next older checkpoint, %s\n", e.what(),
+                    candidates[k + 1].c_str());
+      std::fflush(stdout);
+    }
+  }
+  throw CheckpointError(newest + " (and no older checkpoint in " + arg + " verifies either)");
 }
 
-/// Runs case `c` into `out_dir`, from the start or from checkpoint `info`.
+/// The key and value that set the end time, for refusals.
+std::pair<std::string, std::string> endTimeKey(const CommandOptions& o, const Config& c) {
+  if (!o.end_time.empty()) return {"--end-time", o.end_time};
+  std::ostringstream os;
+  os << c.time.end_time;
+  return {"time.end_time", os.str()};
+}
+
+/// The step a restart continues at: the checkpoint's, or with another time
+/// step (--force with other ice properties) the step nearest the
+/// checkpoint's time, so that time continues. Refuses an end time that is
+/// not later than the checkpoint's time, and a renumbered continuation into
+/// a folder whose checkpoints count the old steps.
+int64_t restartStep(const Simulation& sim, const CheckpointInfo& info, const CommandOptions& o,
+                    const std::string& out_dir) {
+  const double dt = sim.model().dt;
+  int64_t step = info.step;
+  const bool other_dt = info.time_step > 0.0 && std::fabs(info.time_step - dt) > 1e-12 * dt;
+  if (other_dt) step = std::llround(info.time / dt);
+  if (sim.model().steps <= step) {
+    const auto [key, value] = endTimeKey(o, sim.config());
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.9g", info.time);
+    throw ConfigError(key, value,
+                      std::string("is not later than the time of the checkpoint ") + info.path +
+                          " (t = " + buf +
+                          " s): nothing would be computed; expected an end time "
+                          "after " +
+                          buf + " s");
+  }
+  if (other_dt) {
+    if (!listCheckpoints(out_dir + "/checkpoints").empty())
+      throw ConfigError("--out", out_dir,
+                        "holds checkpoints numbered with the time step of the checkpoint (" +
+                            std::to_string(info.time_step) +
+                            " s); --force with another time step renumbers the steps: choose "
+                            "another --out");
+    if (sim.comm().isRoot())
+      std::printf(
+          "warning: --force: the time step changes from %.6g s to %.6g s; the run continues at "
+          "step %lld, t = %.9g s (the checkpoint's t = %.9g s, to within half a step)\n",
+          info.time_step, dt, static_cast<long long>(step), static_cast<double>(step) * dt,
+          info.time);
+  }
+  return step;
+}
+
+/// Runs case `c` into `out_dir`, from the start or from checkpoint `ck`.
 int runCase(const Config& c, const CommandOptions& o, const std::string& out_dir,
-            const CheckpointInfo* info, const Communicator& comm) {
-  if (!info) claimRunFolder(out_dir, o.overwrite, comm);
-  const std::string warn = lengthWarning(c);
-  if (!warn.empty() && comm.isRoot()) std::printf("%s\n", warn.c_str());
+            LoadedCheckpoint* ck, const Communicator& comm) {
+  // (A restart checked its case before reading the particles.)
+  if (!ck) printWarnings(checkCase(c, comm), comm);
+  if (!ck) claimRunFolder(out_dir, o.overwrite, comm);
   RunOptions ro;
   ro.out_dir = out_dir;
   ro.progress = !o.quiet;
   Simulation sim(c, comm, ro);
   double read_seconds = 0.0;
+  const CheckpointInfo* info = ck ? &ck->info : nullptr;
   if (info) {
     checkCheckpointFits(*info, c, sim.lattice().count(), o.force);
+    prepareHistory(out_dir, *info, comm, true);  // refusals first, nothing written yet
+    const int64_t step = restartStep(sim, *info, o, out_dir);
     const uint64_t mine = configHash(c);
     if (mine != info->config_hash && comm.isRoot())
       std::printf(
@@ -295,42 +436,84 @@ int runCase(const Config& c, const CommandOptions& o, const std::string& out_dir
     prepareHistory(out_dir, *info, comm);
     comm.barrier();
     const double t0 = Communicator::wtime();
-    restoreCheckpoint(sim, *info);
+    restoreCheckpoint(sim, *ck, step);
     read_seconds = comm.maxAll(Communicator::wtime() - t0);
   }
-  installStopHandlers();
-  sim.setup();
-  if (comm.isRoot() && !o.quiet) {
-    std::printf("icedem %s: %lld particles, %lld bonds, %d ranks, dt = %.4g s, %lld steps\n",
-                ICEDEM_VERSION, static_cast<long long>(sim.lattice().count()),
-                static_cast<long long>(sim.bondsInitial()), comm.size(), sim.model().dt,
-                static_cast<long long>(sim.model().steps));
-    if (info)
-      std::printf(
-          "restarted from %s at step %lld (t = %.6g s), written on %lld ranks, read in %.3f s\n",
-          info->path.c_str(), static_cast<long long>(info->step), info->time,
-          static_cast<long long>(info->rank_count), read_seconds);
+  // A stale status of an earlier end must not speak for this run.
+  if (comm.isRoot()) std::remove(exitStatusPath(out_dir).c_str());
+  try {
+    installStopHandlers();
+    sim.setup();
+    if (comm.isRoot() && !o.quiet) {
+      std::printf("icedem %s: %lld particles, %lld bonds, %d ranks, dt = %.4g s, %lld steps\n",
+                  ICEDEM_VERSION, static_cast<long long>(sim.lattice().count()),
+                  static_cast<long long>(sim.bondsInitial()), comm.size(), sim.model().dt,
+                  static_cast<long long>(sim.model().steps));
+      if (info)
+        std::printf(
+            "restarted from %s at step %lld (t = %.6g s), written on %lld ranks, read in %.3f "
+            "s%s\n",
+            info->path.c_str(), static_cast<long long>(info->step), info->time,
+            static_cast<long long>(info->rank_count), read_seconds,
+            info->checksummed ? ", checksums verified" : " (format 1: no checksums to verify)");
+    }
+    OutputControl control(sim, out_dir, o.quiet);
+    control.start(sim, info == nullptr);
+    sim.addHook([&control](Simulation& s) { return control.afterStep(s); });
+    sim.run();
+    control.finish(sim);
+    const int code = control.stoppedBySignal() ? 3 : 0;
+    if (comm.isRoot())
+      writeExitStatus(out_dir, code,
+                      code == 3
+                          ? "stopped by a signal after the checkpoint " + control.lastCheckpoint()
+                          : std::string("done"));
+    return code;
+  } catch (const OutputError& e) {
+    if (comm.isRoot()) writeExitStatus(out_dir, 1, e.what());
+    throw;
   }
-  OutputControl control(sim, out_dir, o.quiet);
-  control.start(sim, info == nullptr);
-  sim.addHook([&control](Simulation& s) { return control.afterStep(s); });
-  sim.run();
-  control.finish(sim);
-  return control.stoppedBySignal() ? 3 : 0;
 }
 
 }  // namespace
 
+void checkCommandOptions(const CommandOptions& o) {
+  if (!o.end_time.empty()) {
+    char* end = nullptr;
+    const double t = std::strtod(o.end_time.c_str(), &end);
+    if (end == o.end_time.c_str() || *end != '\0' || !std::isfinite(t) || !(t > 0.0))
+      throw ConfigError(
+          "--end-time", o.end_time,
+          "expected a duration > 0 in seconds (a finite number, e.g. --end-time 2.5)");
+  }
+  if (o.bench_steps < 1)
+    throw ConfigError("--steps", std::to_string(o.bench_steps),
+                      "expected a number of timed steps >= 1 (e.g. --steps 200)");
+}
+
 int commandInfo(const CommandOptions& o, const Communicator& comm) {
   const Config c = loadCase(o);
   const ModelParameters m = deriveModel(c);
+  checkInputLimits(c, m);
+  // Counted, not built: the lattice's dimensions and a few windows of it.
   const HcpLattice lat(c, m);
   int64_t bonds = 0, boundary = 0;
   lat.countAll(bonds, boundary);
+  const double avail = comm.minAll(availableBytesPerRank(comm.localSize()));
   if (!comm.isRoot()) return 0;
-  const double mem = bytesPerParticle() * static_cast<double>(lat.count()) +
-                     4.0 * static_cast<double>(lat.count());  // + gid map
-  const std::string warn = lengthWarning(c);
+  const double n = static_cast<double>(lat.count());
+  const double mem = bytesPerParticle() * n + 4.0 * n;  // + gid map
+  const double per_rank = estimatedBytesPerRank(n, comm.size());
+  std::string warn;
+  for (const std::string& w : inputWarnings(c, m)) warn += (warn.empty() ? "" : " | ") + w;
+  if (avail >= 0.0 && per_rank > avail) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "warning: about %.3g GB per rank on %d ranks, %.3g GB available per rank here: "
+                  "a run here is refused",
+                  per_rank / 1e9, comm.size(), avail / 1e9);
+    warn += (warn.empty() ? "" : " | ") + std::string(buf);
+  }
   if (o.json) {
     std::printf(
         "{\n  \"case\": \"%s\",\n  \"particles\": %lld,\n  \"bonds\": %lld,\n  "
@@ -338,11 +521,12 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
         "%lld,\n  \"lattice\": [%d, %d, %d],\n  \"layers\": %d,\n  \"dt\": %.10g,\n  \"dt_eq4\": "
         "%.10g,\n  \"dt_stable\": %.10g,\n  \"steps\": %lld,\n  \"end_time\": %.10g,\n  "
         "\"natural_frequency_hz\": %.10g,\n  \"pile_fixed\": %s,\n  \"memory_bytes\": %.0f,\n  "
+        "\"memory_bytes_per_rank\": %.0f,\n  \"memory_available_per_rank\": %.0f,\n  "
         "\"failure_model\": \"%s\",\n  \"warning\": \"%s\"\n}\n",
         c.case_.name.c_str(), static_cast<long long>(lat.count()), static_cast<long long>(bonds),
         static_cast<long long>(boundary), lat.nx(), lat.ny(), lat.nz(), lat.nz(), m.dt, m.dt_eq4,
         m.dt_stable, static_cast<long long>(m.steps), c.time.end_time, m.pile_natural_frequency_hz,
-        m.pile_fixed ? "true" : "false", mem,
+        m.pile_fixed ? "true" : "false", mem, per_rank, avail,
         c.bond.model == FailureModel::Hybrid ? "hybrid" : "mohr_coulomb", warn.c_str());
   } else {
     std::printf("case                 %s\n", c.case_.name.c_str());
@@ -365,8 +549,15 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
                   2.0 * M_PI * m.pile_natural_frequency_hz);
     std::printf("failure model        %s\n",
                 c.bond.model == FailureModel::Hybrid ? "hybrid fracture energy" : "Mohr-Coulomb");
-    std::printf("memory estimate      %.3g GB in all ranks\n", mem / 1e9);
-    if (!warn.empty()) std::printf("%s\n", warn.c_str());
+    std::printf("memory estimate      %.3g GB in all ranks, %.3g GB per rank on %d rank%s",
+                mem / 1e9, per_rank / 1e9, comm.size(), comm.size() == 1 ? "" : "s");
+    if (avail >= 0.0) std::printf(" (%.3g GB available per rank here)", avail / 1e9);
+    std::printf("\n");
+    std::istringstream ws(warn);
+    for (std::string line; std::getline(ws, line, '|');) {
+      const auto b = line.find_first_not_of(' '), e = line.find_last_not_of(' ');
+      if (b != std::string::npos) std::printf("%s\n", line.substr(b, e - b + 1).c_str());
+    }
   }
   return 0;
 }
@@ -374,29 +565,26 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
 int commandRun(const CommandOptions& o, const Communicator& comm) {
   const Config c = loadCase(o);
   if (o.restart.empty()) return runCase(c, o, o.out_dir, nullptr, comm);
-  const CheckpointInfo info = readCheckpointInfo(resolveOnRoot(o.restart, comm), comm);
-  return runCase(c, o, o.out_dir, &info, comm);
+  printWarnings(checkCase(c, comm), comm);
+  LoadedCheckpoint ck = loadForRestart(o.restart, comm, [](const CheckpointInfo&) {});
+  return runCase(c, o, o.out_dir, &ck, comm);
 }
 
 int commandRestart(const CommandOptions& o, const Communicator& comm) {
-  const CheckpointInfo info = readCheckpointInfo(resolveOnRoot(o.restart, comm), comm);
-  std::vector<std::string> ov;
-  if (o.end_time >= 0.0) {
-    std::ostringstream os;
-    os.precision(17);
-    os << "time.end_time=" << o.end_time;
-    ov.push_back(os.str());
-  }
-  if (!o.backend.empty()) ov.push_back("run.backend=" + o.backend);
-  const Config c = parseConfig(info.config, ov, info.path + " (stored configuration)");
+  Config c;
+  LoadedCheckpoint ck = loadForRestart(o.restart, comm, [&](const CheckpointInfo& info) {
+    c = parseConfig(info.config, optionOverrides(o), info.path + " (stored configuration)");
+    printWarnings(checkCase(c, comm), comm);
+  });
   std::string out = o.out_dir;
-  if (out.empty()) out = runFolderOf(info.path);
+  if (out.empty()) out = runFolderOf(ck.info.path);
   if (out.empty()) out = "out";
-  return runCase(c, o, out, &info, comm);
+  return runCase(c, o, out, &ck, comm);
 }
 
 int commandBench(const CommandOptions& o, const Communicator& comm) {
   const Config c = loadCase(o);
+  printWarnings(checkCase(c, comm), comm);
   RunOptions ro;
   ro.write_history = false;
   ro.progress = false;
