@@ -135,14 +135,23 @@ void checkInputLimits(const Config& c, const ModelParameters& m) {
                           "all): expected a larger element diameter or a smaller ice.length, "
                           "ice.width, ice.thickness");
 
+  if (!(m.dt > 0.0) || !std::isfinite(m.dt))
+    throw ConfigError("ice.density", num(c.ice.density),
+                      "gives a time step of " + sig(m.dt) +
+                          " s (eq. 4, with ice.element_diameter and the modulus): expected "
+                          "physical ice properties");
   const double steps = c.time.end_time / m.dt;
   if (!(steps <= kMaxSteps)) {
-    const std::string from =
-        c.time.dt > 0.0 ? "time.dt" : "eq. 4 (ice.density, ice.element_diameter, the modulus)";
+    const std::string beyond = ", more than the 2^53 steps a run can count: expected ";
+    if (c.time.dt > 0.0)
+      throw ConfigError("time.dt", num(c.time.dt),
+                        "gives " + sig(steps) +
+                            " steps to time.end_time = " + num(c.time.end_time) + " s" + beyond +
+                            "a larger time.dt (0: eq. 4) or a shorter time.end_time");
     throw ConfigError("time.end_time", num(c.time.end_time),
-                      "needs " + sig(steps) + " steps of dt = " + sig(m.dt) + " s (from " + from +
-                          "), more than the 2^53 a run can count: expected a shorter "
-                          "time.end_time, a larger time step, or physical ice properties");
+                      "needs " + sig(steps) + " steps of dt = " + sig(m.dt) +
+                          " s (eq. 4 from ice.density, ice.element_diameter and the modulus)" +
+                          beyond + "a shorter time.end_time or physical ice properties");
   }
 
   const double drift = c.ice.speed * m.dt;

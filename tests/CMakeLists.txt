@@ -117,6 +117,23 @@ set_tests_properties(mpi_restart_1to1 mpi_restart_1to2 mpi_restart_2to1 mpi_rest
                      mpi_snapshot_np2 PROPERTIES TIMEOUT 300)
 # --- end of issue 4 block ------------------------------------------------------
 
+# --- Fault injection (issue 19): label faults --------------------------------
+# A full disk (tmpfs; skipped where mount is not permitted), corrupt
+# checkpoints, refused restarts and inputs, signals, unreadable files: exit
+# codes, one line of error, and what survives (docs/output-format.md).
+set(ICEDEM_FAULTS ${ICEDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/faults/faults.py
+    --icedem $<TARGET_FILE:icedem> --case ${CMAKE_CURRENT_SOURCE_DIR}/cases/tiny.toml
+    --work ${CMAKE_CURRENT_BINARY_DIR}/faults
+    --mpiexec=${MPIEXEC_EXECUTABLE} --np-flag=${MPIEXEC_NUMPROC_FLAG})
+foreach(s disk_full_history disk_full_checkpoint corrupt_checkpoint restart_refusals inputs signals
+          files)
+  add_test(NAME faults_${s} COMMAND ${ICEDEM_FAULTS} ${s})
+  set_tests_properties(faults_${s} PROPERTIES LABELS faults PROCESSORS 1 TIMEOUT 300
+                       SKIP_RETURN_CODE 77)
+endforeach()
+set_tests_properties(faults_signals PROPERTIES PROCESSORS 2)
+# --- end of fault injection block --------------------------------------------
+
 # --- GPU tests (issue 5): only with the CUDA backend; label gpu ----------------
 # Every test skips (reported as skipped) where cudaGetDeviceCount finds no
 # device, except the one that checks the error given then. On the GPU

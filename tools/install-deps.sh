@@ -11,6 +11,7 @@ packages=(
   libgtest-dev googletest                    # tests
   python3 python3-numpy python3-scipy python3-matplotlib python3-h5py   # analysis tools
   clang-format
+  mount                                      # tmpfs for the disk-full tests (tests/faults)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -202,6 +202,10 @@ class OutputControl {
 
   void checkpoint(Simulation& sim) {
     if (m_ckpt->lastStep() == sim.stepIndex()) return;
+    // Never a checkpoint later than the history on disk: its restart would
+    // leave a gap.
+    sim.flushHistory();
+    if (m_comm.anyAll(historyFailed(sim))) historyError(sim);
     const std::string path = m_ckpt->write(sim);
     m_last_path = path;
     sim.addIoTime(m_ckpt->lastSeconds());
