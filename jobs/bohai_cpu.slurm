@@ -16,12 +16,16 @@ CASE=${CASE:-$SLURM_SUBMIT_DIR/inputs/bohai_hybrid.toml}   # or bohai_mohr_coulo
 OUT=${OUT:-$SLURM_SUBMIT_DIR/out/bohai_hybrid}
 export OMP_NUM_THREADS=1
 RESTART=()
-last=$(ls -1 "$OUT"/checkpoints/ckpt_*.h5 2>/dev/null | tail -n 1 || true)
-[ -n "$last" ] && RESTART=(--restart "$last")
+# A folder, not a file: the newest checkpoint that verifies (a corrupt one is skipped).
+ls "$OUT"/checkpoints/ckpt_*.h5 >/dev/null 2>&1 && RESTART=(--restart "$OUT")
+rm -f "$OUT/exit_status"   # only this job's end may speak
 srun "$ICEDEM" run "$CASE" --out "$OUT" "${RESTART[@]}" \
      --set output.checkpoint_minutes=60 &
-wait $!
-code=$?
+code=0
+wait $! || code=$?
+# The ranks' own code (OUT/exit_status, written by rank 0) over the
+# launcher's: mpirun returns 1 when it was signalled itself.
+[ -s "$OUT/exit_status" ] && code=$(cut -d' ' -f1 "$OUT/exit_status")
 # Exit code 3: stopped by the signal after writing a checkpoint: resubmit.
 if [ $code -eq 3 ]; then sbatch "$0"; fi
 exit $code

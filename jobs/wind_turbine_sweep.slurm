@@ -20,12 +20,16 @@ L=${LENGTHS[$SLURM_ARRAY_TASK_ID]}
 ICEDEM=${ICEDEM:-$SLURM_SUBMIT_DIR/build/icedem}
 OUT=$SLURM_SUBMIT_DIR/out/wt_$V
 RESTART=()
-last=$(ls -1 "$OUT"/checkpoints/ckpt_*.h5 2>/dev/null | tail -n 1 || true)
-[ -n "$last" ] && RESTART=(--restart "$last")
+# A folder, not a file: the newest checkpoint that verifies (a corrupt one is skipped).
+ls "$OUT"/checkpoints/ckpt_*.h5 >/dev/null 2>&1 && RESTART=(--restart "$OUT")
+rm -f "$OUT/exit_status"   # only this job's end may speak
 srun "$ICEDEM" run "$SLURM_SUBMIT_DIR/inputs/wind_turbine.toml" --backend cuda \
      --set ice.speed=$V --set ice.length=$L --out "$OUT" "${RESTART[@]}" \
      --set output.checkpoint_minutes=30 &
-wait $!
-code=$?
+code=0
+wait $! || code=$?
+# The ranks' own code (OUT/exit_status, written by rank 0) over the
+# launcher's: mpirun returns 1 when it was signalled itself.
+[ -s "$OUT/exit_status" ] && code=$(cut -d' ' -f1 "$OUT/exit_status")
 if [ $code -eq 3 ]; then sbatch --array=$SLURM_ARRAY_TASK_ID "$0"; fi
 exit $code
