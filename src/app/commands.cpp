@@ -400,12 +400,15 @@ int64_t restartStep(const Simulation& sim, const CheckpointInfo& info, const Com
                           buf + " s");
   }
   if (other_dt) {
-    if (!listCheckpoints(out_dir + "/checkpoints").empty())
+    if (!listCheckpoints(out_dir + "/checkpoints").empty()) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "the checkpoint's time step (%.6g s, now %.6g s)",
+                    info.time_step, dt);
       throw ConfigError("--out", out_dir,
-                        "holds checkpoints numbered with the time step of the checkpoint (" +
-                            std::to_string(info.time_step) +
-                            " s); --force with another time step renumbers the steps: choose "
+                        std::string("holds checkpoints numbered with ") + buf +
+                            "; --force with another time step renumbers the steps: choose "
                             "another --out");
+    }
     if (sim.comm().isRoot())
       std::printf(
           "warning: --force: the time step changes from %.6g s to %.6g s; the run continues at "

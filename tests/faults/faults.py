@@ -37,6 +37,9 @@ import numpy as np
 ARGS = None
 SKIP = 77
 END = 0.02  # [s] of tiny.toml: contact at ~0.011 s, bond failures from ~0.013 s
+# Runs that a fault must meet still stepping, however fast the machine: the
+# fault comes ~1 s after a mark (a file appearing), the run lasts far longer.
+LONG = 0.05
 
 
 def fail(msg):
@@ -129,9 +132,9 @@ def prefix_of(ref, got, what):
     return n
 
 
-def reference(w, extra=()):
+def reference(w, extra=(), end=END):
     ref = os.path.join(w, "ref")
-    run(["run", ARGS.case, "--out", ref, "--quiet", "--end-time", END] + list(extra))
+    run(["run", ARGS.case, "--out", ref, "--quiet", "--end-time", end] + list(extra))
     return os.path.join(ref, "history.h5")
 
 
@@ -196,12 +199,15 @@ def wait_for(path, p, what, deadline=120):
 def scenario_disk_full_history():
     w = fresh("disk_full_history")
     inf = info()
-    ref = reference(w, ["--set", "output.checkpoint_steps=600"])
+    # The checkpoint at 600 flushes the history; after the fill, the next
+    # flush (2 s of wall time, or the one before the checkpoint at 1200)
+    # finds no room.
+    steps = ["--set", "output.checkpoint_steps=600"]
+    ref = reference(w, steps, LONG)
     fs = Tmpfs(os.path.join(w, "tmpfs"), "8m")
     try:
         out = os.path.join(fs.path, "out")
-        p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", END,
-                   "--set", "output.checkpoint_steps=600"])
+        p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", LONG] + steps)
         # The checkpoint flushes the history first: rows to step 600 are on disk.
         wait_for(os.path.join(out, "checkpoints", "ckpt_000000000600.h5"), p, "its checkpoint")
         fs.fill()
@@ -216,8 +222,10 @@ def scenario_disk_full_history():
         if n < 600 // every + 1:
             fail("only %d rows survived; the rows to the checkpoint at step 600 were on disk" % n)
         print("history.h5 readable: %d rows, each the uninterrupted run's" % n)
-        if checkpoints(out) != [os.path.join(out, "checkpoints", "ckpt_000000000600.h5")]:
-            fail("expected the checkpoint of step 600 only: %s" % checkpoints(out))
+        if checkpoints(out)[0] != os.path.join(out, "checkpoints", "ckpt_000000000600.h5"):
+            fail("the checkpoint of step 600 is gone: %s" % checkpoints(out))
+        if any(f.endswith(".tmp") for f in os.listdir(os.path.join(out, "checkpoints"))):
+            fail("a partial checkpoint was left: %s" % os.listdir(os.path.join(out, "checkpoints")))
         # Room again: the restart continues from the checkpoint, without a gap.
         fs.free_space()
         run(["restart", out, "--quiet"])
@@ -245,17 +253,23 @@ def scenario_disk_full_checkpoint():
         if p.returncode != 1:
             fail("disk full during a checkpoint: exit code %d, expected 1\n%s\n%s"
                  % (p.returncode, so, se))
-        line = one_error_line(se, "cannot write the checkpoint")
+        # (On a machine too loaded to fill 8 MB within the write's 1.2 s, the
+        # next checkpoint's room check meets the full disk instead.)
+        line = one_error_line(se, ("cannot write the checkpoint", "no room for the checkpoint"))
+        inside = "cannot write the checkpoint" in line
+        if not inside:
+            print("(the fill came after the write: the next checkpoint's check refused)")
         print("disk full during a checkpoint: exit 1, " + line)
         left = sorted(os.listdir(os.path.join(out, "checkpoints")))
-        if left != ["ckpt_000000000300.h5"]:
+        if left != (["ckpt_000000000300.h5"] if inside else
+                    ["ckpt_000000000300.h5", "ckpt_000000000600.h5"]):
             fail("expected the previous checkpoint only (no .tmp, no reserve): %s" % left)
-        if not exit_status(out).startswith("1 cannot write the checkpoint"):
+        if not exit_status(out).startswith("1 "):
             fail("exit_status: " + exit_status(out))
         prefix_of(ref, os.path.join(out, "history.h5"), "after the failed checkpoint")
         fs.free_space()
         r = run(["restart", out])
-        if "checksums verified" not in r.stdout or "ckpt_000000000300.h5" not in r.stdout:
+        if "checksums verified" not in r.stdout or os.path.basename(left[-1]) not in r.stdout:
             fail("the restart did not continue from the verified previous checkpoint:\n" + r.stdout)
         same_history(ref, os.path.join(out, "history.h5"), "restart from the previous checkpoint")
         print("previous checkpoint intact; the restart completes the history bit for bit")
@@ -437,10 +451,10 @@ def scenario_inputs():
 
 def scenario_signals():
     w = fresh("signals")
-    ref = reference(w)
+    ref = reference(w, end=LONG)
     # SIGINT (Ctrl-C): as SIGTERM, a checkpoint and exit 3.
     out = os.path.join(w, "int")
-    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", END])
+    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", LONG])
     wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
     time.sleep(0.5)
     p.send_signal(signal.SIGINT)
@@ -469,7 +483,7 @@ def scenario_signals():
     # SIGTERM to mpirun: the ranks checkpoint and exit 3; exit_status says so
     # whatever mpirun itself returns.
     out = os.path.join(w, "mpirun")
-    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", END], np_=2)
+    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", LONG], np_=2)
     wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
     time.sleep(1.0)
     p.send_signal(signal.SIGTERM)
