@@ -71,6 +71,7 @@ icedem_script() {
 # interrupts `wait`: the step goes on to its checkpoint and is waited for.
 icedem_step() {
   trap 'echo "job: SIGTERM: waiting for icedem to write its checkpoint"' TERM
+  rm -f "$OUT/exit_status"   # only this step's end may speak
   srun --mpi="$ICEDEM_SRUN_MPI" "$@" &
   local pid=$!
   STEP_CODE=0
@@ -79,6 +80,9 @@ icedem_step() {
     kill -0 "$pid" 2> /dev/null || break  # reaped: STEP_CODE is the step's own
   done
   trap - TERM
+  # The ranks' own code (OUT/exit_status, written by rank 0) over the
+  # launcher's: a launcher that was signalled itself returns 1 (docs/output-format.md).
+  if [ -s "$OUT/exit_status" ]; then STEP_CODE=$(cut -d' ' -f1 "$OUT/exit_status"); fi
 }
 
 # icedem_end: exit code 3 (icedem stopped on USR1/TERM after a checkpoint):

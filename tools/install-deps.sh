@@ -12,6 +12,7 @@ packages=(
   python3 python3-numpy python3-scipy python3-matplotlib python3-h5py python3-pil   # analysis, pictures
   clang-format
   slurm-wlm munge                            # the one-node SLURM of the slurm test (tests/slurm)
+  mount                                      # tmpfs for the disk-full tests (tests/faults)
 )
 missing=()
 for p in "${packages[@]}"; do
