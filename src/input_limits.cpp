@@ -138,7 +138,9 @@ void checkInputLimits(const Config& c, const ModelParameters& m) {
   if (!(m.dt > 0.0) || !std::isfinite(m.dt))
     throw ConfigError("ice.density", num(c.ice.density),
                       "gives a time step of " + sig(m.dt) +
-                          " s (eq. 4, with ice.element_diameter and the modulus): expected "
+                          " s (the damped stability bound, from ice.density, ice.element_diameter "
+                          "and the modulus): "
+                          "expected "
                           "physical ice properties");
   const double steps = c.time.end_time / m.dt;
   if (!(steps <= kMaxSteps)) {
@@ -147,10 +149,11 @@ void checkInputLimits(const Config& c, const ModelParameters& m) {
       throw ConfigError("time.dt", num(c.time.dt),
                         "gives " + sig(steps) +
                             " steps to time.end_time = " + num(c.time.end_time) + " s" + beyond +
-                            "a larger time.dt (0: eq. 4) or a shorter time.end_time");
+                            "a larger time.dt (0: the default step) or a shorter time.end_time");
     throw ConfigError("time.end_time", num(c.time.end_time),
                       "needs " + sig(steps) + " steps of dt = " + sig(m.dt) +
-                          " s (eq. 4 from ice.density, ice.element_diameter and the modulus)" +
+                          " s (the damped stability bound, from ice.density, ice.element_diameter "
+                          "and the modulus)" +
                           beyond + "a shorter time.end_time or physical ice properties");
   }
 

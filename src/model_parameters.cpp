@@ -128,6 +128,19 @@ ModelParameters deriveModel(const Config& c) {
   p.pile_contact = ContactLaw{kn_p, cn_p, ice.shear_stiffness_ratio * kn_p,
                               ice.shear_damping_ratio * cn_p, c.pile.friction};
 
+  // The element's own time scale sqrt(m / Kn) must be a number double
+  // precision can step (ice.density = 1e-300 makes it underflow): the time
+  // step and its stability analysis are built on it.
+  {
+    const double t_elem = std::sqrt(p.mass / kn);
+    if (!(t_elem > 1e-30 && t_elem < 1e30))
+      throw ConfigError("ice.density", asWritten(ice.density),
+                        "gives elements of " + num(p.mass) + " kg on a contact stiffness of " +
+                            num(kn) + " N/m: their time scale sqrt(m / Kn) = " + num(t_elem) +
+                            " s cannot be integrated in double precision; expected physical "
+                            "ice properties (sea ice: about 920 kg/m^3)");
+  }
+
   // Parallel bond (physics.md 4): Rb = lambda min(ri, rj), length D. Its
   // dashpots are its own (bond.damping_ratio of the pair's critical
   // damping), not the contact's: the contact's restitution describes
