@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
+#include "icedem/config.hpp"
+#include "icedem/model_parameters.hpp"
 #include "icedem/physics/bond_state.hpp"
 #include "icedem/physics/hybrid_fracture_failure.hpp"
 #include "icedem/physics/mohr_coulomb_failure.hpp"
@@ -30,7 +34,10 @@ constexpr double kGIIc = 350.0;
 
 BondLaw bohaiLaw() { return makeBondLaw(kR, 1.72e7, 1.72e6, 0.0, 0.0, 2.0 * kR); }
 MohrCoulombFailure mohrCoulomb() { return {kSigmaT, kCohesion, kMuB}; }
-HybridFractureFailure hybrid() { return {kSigmaT, kCohesion, kMuB, kGIc, kGIIc, 1.75}; }
+HybridFractureFailure hybrid() {
+  const BondLaw law = bohaiLaw();
+  return {kSigmaT, kCohesion, kMuB, kGIc, kGIIc, 1.75, law.knb, law.ksb, 1.5};
+}
 
 const Vec3 kN{0.0, 0.0, 1.0};
 const Vec3 kT{1.0, 0.0, 0.0};
@@ -151,11 +158,12 @@ TEST(HybridFracture, InitiationEllipseEq14) {
 
 TEST(HybridFracture, MixedModeEnergyBenzeggaghKenaneEq18) {
   const HybridFractureFailure h = hybrid();
-  EXPECT_NEAR(h.mixedModeEnergy(0.0), kGIc, kRel * kGIc);
-  EXPECT_NEAR(h.mixedModeEnergy(1.0), kGIIc, kRel * kGIIc);
+  EXPECT_NEAR(h.mixedModeEnergy(0.0, 0.0), kGIc, kRel * kGIc);
+  EXPECT_NEAR(h.mixedModeEnergy(1.0, 0.0), kGIIc, kRel * kGIIc);
   // 0.5^1.75 = 0.29730: 128.65 J/m^2 (linear mixing would give 192.5).
-  EXPECT_NEAR(h.mixedModeEnergy(0.5), kGIc + (kGIIc - kGIc) * std::pow(0.5, 1.75), kRel * kGIIc);
-  EXPECT_NEAR(h.mixedModeEnergy(0.5), 128.650, 1e-3);
+  EXPECT_NEAR(h.mixedModeEnergy(0.5, 0.0), kGIc + (kGIIc - kGIc) * std::pow(0.5, 1.75),
+              kRel * kGIIc);
+  EXPECT_NEAR(h.mixedModeEnergy(0.5, 0.0), 128.650, 1e-3);
 }
 
 TEST(HybridFracture, DamageCurveEq16StandardForm) {
@@ -177,28 +185,44 @@ TEST(HybridFracture, DamageCurveEq16StandardForm) {
   }
 }
 
-TEST(HybridFracture, InitiationRecordsTractionOpeningAndModeMix) {
+TEST(HybridFracture, ConfinementRaisesModeTwoEnergyWithTheSquareOfTheStrength) {
+  // GIIc' = GIIc (tau_s / c)^2: at 2 MPa of compression tau_s = 0.9 MPa.
+  const HybridFractureFailure h = hybrid();
+  const double s = (kCohesion + kMuB * 2.0e6) / kCohesion;
+  EXPECT_NEAR(h.confinedGiic(2.0e6), kGIIc * s * s, kRel * kGIIc * s * s);
+  EXPECT_NEAR(h.mixedModeEnergy(1.0, 2.0e6), kGIIc * s * s, kRel * kGIIc * s * s);
+  EXPECT_NEAR(h.mixedModeEnergy(0.0, 2.0e6), kGIc, kRel * kGIc);  // mode I unchanged
+}
+
+TEST(HybridFracture, InitiationRecordsWorkConjugateTractionOpeningAndEnergyModeMix) {
   const HybridFractureFailure h = hybrid();
   const BondLaw law = bohaiLaw();
   const double sigma = 0.8 * kSigmaT, tau = 0.7 * kCohesion;  // 0.64 + 0.49 > 1
   const double on = sigma / law.knb, os = tau / law.ksb;
   BondState s{};
-  EXPECT_FALSE(h.update(s, sigma, tau, 0.0, on, os));
-  EXPECT_NEAR(s.t0, std::hypot(sigma, tau), kRel * kSigmaT);  // eq. 15
-  EXPECT_NEAR(s.d0, std::hypot(on, os), kRel * os);
-  const double beta = os * os / (on * on + os * os);  // GII / (GI + GII)
-  EXPECT_NEAR(s.gc, h.mixedModeEnergy(beta), kRel * kGIIc);
+  EXPECT_EQ(h.update(s, sigma, tau, 0.0, on, os), kFailNone);
+  const double d0 = std::hypot(on, os);
+  EXPECT_NEAR(s.d0, d0, kRel * os);  // eq. 15
+  // t0 is the work conjugate of the equivalent opening (physics.md 5.2), not
+  // hypot(sigma, tau): t0 d0 = sigma dn + tau ds.
+  EXPECT_NEAR(s.t0 * s.d0, sigma * on + tau * os, kRel * tau * os);
+  // beta = GII / (GI + GII) with the energies of the two springs.
+  const double beta = tau * os / (sigma * on + tau * os);
+  EXPECT_NEAR(s.gc, h.mixedModeEnergy(beta, 0.0), kRel * kGIIc);
   EXPECT_EQ(s.damage, 0.0);  // at initiation: dmax = d0
 }
 
-TEST(HybridFracture, BelowTheSnapBackBoundFailsAtOnce) {
-  // Gc < tau0^2 / (2 kn_b) (11.5 J/m^2 here) means df < d0: no softening branch.
+TEST(HybridFracture, TheFloorKeepsASofteningBranchBelowTheSnapBackBound) {
+  // Gc = 5 J/m^2 < sigma_t^2 / (2 kn_b) = 11.5 J/m^2 would give df < d0 (a
+  // bond failing at once); the floor df >= min_softening d0 applies instead.
   HybridFractureFailure h = hybrid();
   h.gic = 5.0;
   const BondLaw law = bohaiLaw();
   BondState s{};
-  EXPECT_TRUE(h.update(s, 1.001 * kSigmaT, 0.0, 0.0, 1.001 * kSigmaT / law.knb, 0.0));
-  EXPECT_EQ(s.damage, 1.0);
+  const double sig = 1.001 * kSigmaT;
+  EXPECT_EQ(h.update(s, sig, 0.0, 0.0, sig / law.knb, 0.0), kFailNone);
+  EXPECT_NEAR(2.0 * s.gc / s.t0, h.min_softening * s.d0, 1e-12 * s.d0);
+  EXPECT_GT(s.gc, h.gic);
 }
 
 // A bond pulled (mode I: a stretch) or sheared (mode II: a tangential
@@ -224,7 +248,7 @@ Pull pullApart(bool shear, double du, int max_steps) {
     const double dist = shear ? law.length : law.length + i * du;
     const Vec3 v = shear ? (du / dt) * kT : Vec3{0.0, 0.0, 0.0};
     const BondLoad L = parallelBond(law, kN, dist, v, {0, 0, 0}, p.state, dt);
-    p.failed = h.update(p.state, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s);
+    p.failed = h.update(p.state, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s) != kFailNone;
     const double f_undamaged = shear ? norm(L.fs_a) : L.fn;
     const double f = p.failed ? 0.0 : (1.0 - p.state.damage) * f_undamaged;
     p.work += 0.5 * (f_prev + f) * du;
@@ -270,6 +294,80 @@ TEST(HybridFracture, WorkOfSeparationPureShearIsGIIcA) {
   EXPECT_NEAR(p.peak, kCohesion * law.area, law.ksb * law.area * df / 200.0);
 }
 
+// Proportional mixed-mode paths: the normal and the shear opening grow in a
+// fixed ratio, tan(theta) = us / un. The work of the damaged forces over the
+// imposed displacement must be Gc(beta) A with beta the energy ratio
+// ks_b us^2 / (kn_b un^2 + ks_b us^2) (physics.md 5.2). Step error as for the
+// pure modes: 400 steps to the final opening, ~1e-5 relative. The paper's
+// hypot(sigma, tau) traction dissipated 0.99 Gc at 10 deg, 0.77 Gc at 45 deg
+// and 0.64 Gc at 80 deg for ks_b = 0.1 kn_b (issue 14).
+TEST(HybridFracture, MixedModeWorkOfSeparationIsGcAAtEveryModeAngle) {
+  const BondLaw law = bohaiLaw();
+  const HybridFractureFailure h = hybrid();
+  const double dt = 1.0e-5;
+  for (double deg : {0.0, 10.0, 45.0, 80.0, 90.0}) {
+    const double th = deg * M_PI / 180.0, c = std::cos(th), sn = std::sin(th);
+    // Initiation on the ellipse (eq. 14), then df = 2 Gc / t0 with t0 = k_eq d0.
+    const double d0 = 1.0 / std::hypot(law.knb * c / kSigmaT, law.ksb * sn / kCohesion);
+    const double keq = law.knb * c * c + law.ksb * sn * sn;
+    const double beta = law.ksb * sn * sn / keq;
+    const double gc = h.mixedModeEnergy(beta, 0.0);
+    const double df = 2.0 * gc / (keq * d0);
+    ASSERT_GT(df, 1.5 * d0) << deg;
+    const double du = df / 400.0;
+    BondState st{};
+    double work = 0.0, fn_prev = 0.0, fs_prev = 0.0;
+    int code = kFailNone, steps = 0;
+    for (int i = 1; i <= 2000 && code == kFailNone; ++i) {
+      const BondLoad L =
+          parallelBond(law, kN, law.length + i * du * c, (du * sn / dt) * kT, {0, 0, 0}, st, dt);
+      code = h.update(st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s);
+      const double keep = code != kFailNone ? 0.0 : 1.0 - st.damage;
+      const double fn = keep * L.fn, fs = keep * norm(L.fs_a);
+      work += 0.5 * (fn_prev + fn) * du * c + 0.5 * (fs_prev + fs) * du * sn;
+      fn_prev = fn;
+      fs_prev = fs;
+      steps = i;
+    }
+    ASSERT_NE(code, kFailNone) << deg << " deg: no failure in " << steps << " steps";
+    EXPECT_NEAR(work, gc * law.area, 1e-2 * gc * law.area) << deg << " deg";
+    EXPECT_NEAR(st.gc, gc, 2e-2 * gc) << deg << " deg";  // initiation one step past the ellipse
+    EXPECT_EQ(code & (kFailTension | kFailShear), beta < 0.5 ? kFailTension : kFailShear) << deg;
+    EXPECT_EQ(code & kFailInstant, 0) << deg << " deg: it softened for many steps";
+  }
+}
+
+// The hybrid law must soften at every initiation state the crushing zone can
+// produce (physics.md 5.2): before, delta_f = 2 Gc / t0 fell to delta_0
+// above ~1.83 MPa (Bohai) / 3.70 MPa (wind turbine) of compression, and a
+// bond failed at once. Checked on the shipped inputs' laws, for 0-5 MPa of
+// confinement and every mode angle on the initiation ellipse, with the floor
+// switched off: the confinement-aware energy alone keeps delta_f >= 1.5
+// delta_0 (the defaults choose 3 delta_0 in the pure modes).
+TEST(HybridFracture, NoSnapBackUnderConfinementAtTheShippedStrengths) {
+  for (const char* name : {"bohai_hybrid", "wind_turbine"}) {
+    const Config cfg = loadConfig(std::string(ICEDEM_SOURCE_DIR) + "/inputs/" + name + ".toml");
+    HybridFractureFailure h = deriveModel(cfg).hybrid;
+    h.min_softening = 1.0 + 1e-12;  // the floor off: the energy itself must do it
+    double worst = 1e300;
+    for (double sc = 0.0; sc <= 5.0e6; sc += 0.25e6) {
+      const double ts = h.shearStrength(sc);
+      for (int k = 0; k <= 90; ++k) {
+        const double psi = k * M_PI / 180.0, up = 1.0 + 1e-9;
+        const double sigma = up * h.tensile_strength * std::cos(psi), tau = up * ts * std::sin(psi);
+        BondState st{};
+        ASSERT_EQ(h.update(st, sigma, tau, sc, sigma / h.knb, tau / h.ksb), kFailNone)
+            << name << " sigma_c " << sc << " psi " << k;
+        ASSERT_GT(st.d0, 0.0);
+        worst = std::min(worst, 2.0 * st.gc / st.t0 / st.d0);
+      }
+    }
+    EXPECT_GE(worst, 1.5) << name;
+    std::printf("[ hybrid   ] %s: smallest delta_f / delta_0 over 0-5 MPa, all modes: %.3f\n", name,
+                worst);
+  }
+}
+
 TEST(HybridFracture, SecantUnloadingDamageNeverHeals) {
   const BondLaw law = bohaiLaw();
   const HybridFractureFailure h = hybrid();
@@ -277,7 +375,7 @@ TEST(HybridFracture, SecantUnloadingDamageNeverHeals) {
   BondState s{};
   auto at = [&](double u) {  // stretch u, quasi-static
     const BondLoad L = parallelBond(law, kN, law.length + u, {0, 0, 0}, {0, 0, 0}, s, 1e-5);
-    EXPECT_FALSE(h.update(s, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s));
+    EXPECT_EQ(h.update(s, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s), kFailNone);
     return (1.0 - s.damage) * L.fn;
   };
   // Load in small steps past initiation to 2 d0.
