@@ -503,7 +503,7 @@ Pull pull(const std::string& model) {
     p.failures += f;
     if (f > 0 && p.fail_step < 0) {
       p.fail_step = k;
-      p.lower_gid_counts = h.failures[1] == 1 && h.failures[0] == 0;
+      p.lower_gid_counts = h.failures[1] != 0 && h.failures[0] == 0;
     }
     if (p.fail_step < 0 && h.damage[0] > 0.0) ++p.damaged_steps;
   }
@@ -581,18 +581,25 @@ TEST(ForceSums, SimulatedRestitutionIsTheClampedDashpotsClosedForm) {
   std::printf("restitution: input %.3f, closed form %.5f (unclamped %.5f), w0 dt = %.3f\n",
               c.ice.restitution, expected, unclamped, w0_dt);
   // The scheme is first order in the dashpot (the force at x(t+dt) sees
-  // v(t+dt/2)), and the first touch and the end of the contact fall inside a
-  // step, so the error is O(w0 dt) with a sign that depends on where they
-  // fall: measured |error| <= 0.10 w0 dt over refinements 1-256 of the run's
-  // step (0.0045 at the step itself, 9e-5 at 1/256). The bound is twice
-  // that. At 1/256 it is 3e-4: a missing clamp (the unclamped value, 0.06
-  // away for e = 0.3) or a factor sqrt 2 in Cn (0.1) fails by far.
+  // v(t+dt/2)), and the dashpot's force jumps to Cn v at a first touch that
+  // falls inside a step, so the error is O(zeta w0 dt), its sign depending on
+  // where the touch and the end fall (the springs alone are second order).
+  // Measured |error| <= 0.48 zeta w0 dt over refinements 1-256 of the run's
+  // step, for the law of Cn = xi sqrt(2 m_ij Kn) (zeta 0.25, e 0.50) and
+  // for Cn = 2 zeta sqrt(m_ij Kn) inverting the clamped closed form (zeta
+  // 0.42, e 0.30). The bound, zeta w0 dt + (w0 dt)^2, is at least twice that;
+  // at dt/256 it is ~4e-4, so a missing clamp (0.06-0.13 away) or a factor
+  // sqrt 2 in Cn fails by far.
+  auto bound = [&](int refine) {
+    const double h = w0_dt / refine;
+    return zeta * h + h * h;
+  };
   for (int refine : {1, 8, 64, 256}) {
     const double e = simulatedRestitution(m, s, refine);
-    std::printf("  at dt/%d: %.5f\n", refine, e);
-    EXPECT_NEAR(e, expected, 0.2 * w0_dt / refine) << "dt/" << refine;
+    std::printf("  at dt/%d: %.5f (bound %.2g)\n", refine, e, bound(refine));
+    EXPECT_NEAR(e, expected, bound(refine)) << "dt/" << refine;
   }
-  EXPECT_GT(std::fabs(expected - unclamped), 100 * 0.2 * w0_dt / 256);
+  EXPECT_GT(std::fabs(expected - unclamped), 100 * bound(256));
 }
 
 }  // namespace
