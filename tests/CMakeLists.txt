@@ -36,12 +36,18 @@ add_test(NAME mpi_history_equality
                  ${CMAKE_CURRENT_SOURCE_DIR}/cases/mpi_small.toml ${CMAKE_CURRENT_BINARY_DIR}/history_equality)
 set_tests_properties(mpi_history_equality PROPERTIES LABELS "mpi;regression" PROCESSORS 2
                      ENVIRONMENT OMP_NUM_THREADS=1)
-# The same on the demo itself, to 0.2 s: first contact at 0.115 s, ~400 bond
-# failures, particles migrating across the (re-cut) slabs.
+# The same on the demo's sheet, laws and pile (2 layers, 1,620 elements),
+# shortened: the pile 2 mm ahead instead of one D and a 0.01 s ramp bring the
+# first contact from 0.115 s to ~0.01 s, so 0.05 s (5,350 steps instead of
+# 21,400 to 0.2 s) holds ~0.04 s of crushing: ~50 bond failures, ~6
+# rebuilds, ~40 particles changing rank at 2 ranks, the cuts re-placed at
+# every rebuild after 200 steps. The script fails the test if the compared
+# runs have no failure, no pile contact, no rebuild or no migration.
 add_test(NAME mpi_history_equality_demo
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/history_equality.sh $<TARGET_FILE:icedem>
                  ${CMAKE_SOURCE_DIR}/inputs/demo.toml ${CMAKE_CURRENT_BINARY_DIR}/history_equality_demo
-                 --end-time 0.2)
+                 --end-time 0.05 --set pile.gap=0.002 --set ice.ramp_time=0.01
+                 --set neighbor.rebalance_interval=200 --set output.snapshot_interval=0)
 set_tests_properties(mpi_history_equality_demo PROPERTIES LABELS "mpi;regression" PROCESSORS 2
                      ENVIRONMENT OMP_NUM_THREADS=1)
 
@@ -191,3 +197,12 @@ if(ICEDEM_CLANG_FORMAT)
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(format_check PROPERTIES LABELS unit)
 endif()
+
+# Open MPI ranks busy-poll while they wait for a message unless the node is
+# oversubscribed. On a loaded 2-core machine (CI, other jobs, ctest -j 2) a
+# spinning rank holds the core its partner needs: a 2-rank test ran 3-8x
+# slower than the same test at 1 or 3 ranks (mpi_snapshot_np2 67-229 s
+# spinning, 26 s yielding, same load). Yielding only hands the core back to
+# the scheduler while a rank waits; results are unchanged (bit for bit).
+get_property(ICEDEM_ALL_TESTS DIRECTORY PROPERTY TESTS)
+set_property(TEST ${ICEDEM_ALL_TESTS} APPEND PROPERTY ENVIRONMENT OMPI_MCA_mpi_yield_when_idle=1)

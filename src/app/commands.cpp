@@ -316,6 +316,11 @@ int runCase(const Config& c, const CommandOptions& o, const std::string& out_dir
   sim.addHook([&control](Simulation& s) { return control.afterStep(s); });
   sim.run();
   control.finish(sim);
+  // Summed over ranks (every rank takes part): the MPI equality tests check
+  // that the runs they compare moved particles between slabs.
+  const int64_t migrated = comm.sumAll(sim.timers().migrated);
+  if (comm.isRoot() && !o.quiet)
+    std::printf("%lld particle migrations between ranks\n", static_cast<long long>(migrated));
   return control.stoppedBySignal() ? 3 : 0;
 }
 

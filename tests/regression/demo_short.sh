@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
-# Regression on the demo case shortened to 0.25 s on 2 ranks: after first
-# contact the ice force rises, the pile moves in +x, bonds fail.
+# Regression on the demo case on 2 ranks, shortened: after first contact the
+# ice force rises, the pile moves in +x, bonds fail. The pile 2 mm ahead of
+# the sheet (instead of one D) and a 0.01 s ramp bring the first contact from
+# 0.115 s to ~0.01 s, so 0.12 s (12,800 steps instead of 26,700 to 0.25 s)
+# holds ~0.11 s of contact, one period of the 10 Hz pile: the checks below
+# see the same phase of the run as before.
 set -euo pipefail
 icedem="$1"; case_file="$2"; out="$3"; python="$4"
 rm -rf "$out"
 mpirun --allow-run-as-root --oversubscribe --bind-to none -np 2 "$icedem" run "$case_file" \
-  --out "$out" --end-time 0.25 --quiet
+  --out "$out" --end-time 0.12 --set pile.gap=0.002 --set ice.ramp_time=0.01 \
+  --set output.snapshot_interval=0 --quiet
 "$python" - "$out/history.h5" <<'PY'
 import sys
 import h5py
