@@ -52,7 +52,7 @@ pile_src = Cylinder(Radius=0.5 * job["pile_diameter"], Height=job["pile_height"]
 pile = Transform(Input=pile_src)
 pile.Transform.Rotate = [90.0, 0.0, 0.0]
 pile_view = Show(pile, view)
-ColorBy(pile_view, None)
+pile_view.ColorArrayName = ['POINTS', '']  # solid colour (ColorBy(rep, None) fails in ParaView 5.11)
 pile_view.DiffuseColor = pile_view.AmbientColor = [0.15, 0.15, 0.15]
 
 title = Text()
