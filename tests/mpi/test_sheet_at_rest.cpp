@@ -57,6 +57,11 @@ TEST(SheetUnderLoad, NoSpuriousFailuresAtTheDefaultStep) {
   // 9.35e-6 s) nothing breaks and the sheet moves with the boundary, V(t) =
   // 0.024 m/s at 6 ms.
   const Communicator comm = Communicator::world();
+  // The step's stability does not depend on the rank count (the histories are
+  // the same bit for bit on any number, tests/mpi/history_equality.sh); the
+  // 57,540-element sheet costs ~2 minutes a rank count on CI's 2 cores.
+  if (comm.size() > 1)
+    GTEST_SKIP() << "run on one rank: stability does not depend on the rank count";
   Config c = loadConfig(ICEDEM_SOURCE_DIR "/inputs/bohai_hybrid.toml");
   c.ice.length = 6.0;
   c.ice.width = 3.0;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <tuple>
@@ -95,7 +96,10 @@ TEST(SlabExchange, StraddlingBondsBreakIdenticallyOnBothSides) {
   cutThroughCrushingZone(sim);
   int64_t straddling_broken = 0;
   bool consistent = true;
-  for (int k = 0; k < 2500 && consistent; ++k) {
+  // 0.032 s of simulated time (whatever the step: the bound depends on the
+  // damping inputs), checked every 1/10 of it.
+  const int64_t n = std::llround(0.032 / sim.model().dt), every = n / 10;
+  for (int64_t k = 0; k < n && consistent; ++k) {
     sim.step();
     // Bonds whose partner is a ghost straddle the cut: record how many are broken.
     ParticleStore& h = sim.particles().host();
@@ -110,7 +114,7 @@ TEST(SlabExchange, StraddlingBondsBreakIdenticallyOnBothSides) {
           partner_owned = h.gid[static_cast<size_t>(j)] == partner;
         if (!partner_owned) ++mine;
       }
-    if (k % 250 == 249) {
+    if (k % every == every - 1) {
       const int64_t b = checkBondCopies(comm, comm.gatherv(bondRows(sim), 0));
       consistent = !comm.anyAll(b < 0);
       straddling_broken = comm.sumAll(mine);
@@ -130,7 +134,9 @@ TEST(SlabExchange, MigratedParticlesKeepBondsAndContactHistory) {
   sim.setup();
   // Fixed cuts while the sheet drifts at 1 m/s: every particle near a cut
   // crosses it within a few hundred steps.
-  for (int k = 0; k < 3000; ++k) sim.step();  // 0.039 s: ~3 cm of drift
+  // 0.039 s: ~3 cm of drift, most of a lattice column (D = 4.48 cm), by time
+  // not steps (the step depends on the damping inputs).
+  for (int64_t k = 0; k < std::llround(0.039 / sim.model().dt); ++k) sim.step();
   const int64_t migrated = comm.sumAll(sim.timers().migrated);
   if (comm.size() > 1) {
     EXPECT_GT(migrated, 0);
@@ -178,7 +184,7 @@ TEST(SlabExchange, ForcePartsSplitOwnedParticlesAtTheGhosts) {
   cutThroughCrushingZone(sim);
   // 0.026 s: the sheet at the pile for ~15 ms, bonds across the cut broken,
   // so some particles read a ghost through a contact alone.
-  for (int k = 0; k < 2000; ++k) sim.step();
+  for (int64_t k = 0; k < std::llround(0.026 / sim.model().dt); ++k) sim.step();
   ParticleSystem& ps = sim.particles();
   const std::vector<int32_t> interior = ps.forcePartList(ForcePart::Interior);
   const std::vector<int32_t> halo = ps.forcePartList(ForcePart::Halo);
