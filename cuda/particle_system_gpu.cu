@@ -752,14 +752,9 @@ void ParticleSystemGPU::kick(const StepParams& s) {
   m_d->phys->kick(m_d->v, s, m_d->stream);
 }
 
-double ParticleSystemGPU::maxDisplacementSq() {
-  ensureDevice();
+double ParticleSystemGPU::maxOfScratch(int n) {
   Device& d = *m_d;
-  Timed timed(d, kDisplacement);
-  const int n = d.v.n_owned;
-  if (n == 0) return 0.0;
-  double* out = d.scratch.reserve(static_cast<size_t>(n));
-  d.phys->displacementSq(d.v, out, d.stream);
+  double* out = d.scratch.p;
   d.cub([&](void* t, size_t& b) {
     return cub::DeviceReduce::Max(t, b, out, d.reduce_out.p, n, d.stream);
   });
@@ -769,22 +764,25 @@ double ParticleSystemGPU::maxDisplacementSq() {
   return d.h_reduce.p[0];
 }
 
+double ParticleSystemGPU::maxDisplacementSq() {
+  ensureDevice();
+  Device& d = *m_d;
+  Timed timed(d, kDisplacement);
+  const int n = d.v.n_owned;
+  if (n == 0) return 0.0;
+  d.phys->displacementSq(d.v, d.scratch.reserve(static_cast<size_t>(n)), d.stream);
+  return maxOfScratch(n);
+}
+
 double ParticleSystemGPU::maxSpeedSq() {
   ensureDevice();
   Device& d = *m_d;
   Timed timed(d, kDisplacement);
   const int n = d.v.n_owned;
   if (n == 0) return 0.0;
-  double* out = d.scratch.reserve(static_cast<size_t>(n));
   // Not a physics launch (no FMA variant needed): the guard's maximum only.
-  forEachDevice(n, SpeedSq{d.v, out}, d.stream);
-  d.cub([&](void* t, size_t& b) {
-    return cub::DeviceReduce::Max(t, b, out, d.reduce_out.p, n, d.stream);
-  });
-  ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.h_reduce.p, d.reduce_out.p, sizeof(double),
-                                    cudaMemcpyDeviceToHost, d.stream));
-  d.sync();
-  return d.h_reduce.p[0];
+  forEachDevice(n, SpeedSq{d.v, d.scratch.reserve(static_cast<size_t>(n))}, d.stream);
+  return maxOfScratch(n);
 }
 
 StepCounts ParticleSystemGPU::counts() {

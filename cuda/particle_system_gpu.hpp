@@ -83,6 +83,8 @@ class ParticleSystemGPU : public ParticleSystem {
   struct Device;  ///< the device side (opaque outside particle_system_gpu.cu)
 
  private:
+  /// The maximum of the first n doubles of the scratch buffer (CUB), to the host.
+  double maxOfScratch(int n);
   void ensureDevice();  ///< uploads the host state if nothing is on the device yet
   std::unique_ptr<Device> m_d;
 };

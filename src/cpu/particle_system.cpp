@@ -44,23 +44,23 @@ void ParticleSystem::kick(const StepParams& s) {
   forEachHost(v.n_owned, Kick{v, s});
 }
 
-double ParticleSystem::maxDisplacementSq() {
-  ParticleView v = m_host.view();
-  m_scratch.resize(static_cast<size_t>(v.n_owned));
-  forEachHost(v.n_owned, DisplacementSq{v, m_scratch.data()});
+namespace {
+/// The largest value a per-particle body writes over the owned particles.
+template <class Body>
+double maxOverOwned(const ParticleView& v, std::vector<double>& scratch) {
+  scratch.resize(static_cast<size_t>(v.n_owned));
+  forEachHost(v.n_owned, Body{v, scratch.data()});
   double m = 0.0;
-  for (double d : m_scratch) m = std::max(m, d);
+  for (double d : scratch) m = std::max(m, d);
   return m;
+}
+}  // namespace
+
+double ParticleSystem::maxDisplacementSq() {
+  return maxOverOwned<DisplacementSq>(m_host.view(), m_scratch);
 }
 
-double ParticleSystem::maxSpeedSq() {
-  ParticleView v = m_host.view();
-  m_scratch.resize(static_cast<size_t>(v.n_owned));
-  forEachHost(v.n_owned, SpeedSq{v, m_scratch.data()});
-  double m = 0.0;
-  for (double d : m_scratch) m = std::max(m, d);
-  return m;
-}
+double ParticleSystem::maxSpeedSq() { return maxOverOwned<SpeedSq>(m_host.view(), m_scratch); }
 
 StepCounts ParticleSystem::counts() {
   StepCounts c;
