@@ -47,6 +47,19 @@ export OMP_NUM_THREADS="${OMP_NUM_THREADS:-$(nproc)}"
 strip=(--set ice.width=3.0 --set ice.length=2.6 --set pile.gap=0.002 --set ice.ramp_time=0.05
        --set output.history_interval=0.001 --set output.snapshot_interval=0)
 
+# finish PID BUDGET SUBCOMMAND: waits for the icedem started in the background;
+# past BUDGET seconds sends SIGUSR1 to icedem itself (checkpoint, exit 3),
+# gives it a minute, and returns its exit code.
+finish() {
+  local pid="$1" budget="$2" sub="$3" waited=0
+  while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt "$budget" ]; do sleep 2; waited=$((waited + 2)); done
+  if kill -0 "$pid" 2>/dev/null; then
+    pkill -USR1 -f "^([^ ]*/)?icedem $sub" || true
+    for _ in $(seq 1 60); do kill -0 "$pid" 2>/dev/null || break; sleep 1; done
+  fi
+  wait "$pid"
+}
+
 # one NAME CASE [args...]: runs icedem on one rank in the background so a
 # time limit can send SIGUSR1 to icedem itself (checkpoint, exit 3).
 one() {
@@ -57,14 +70,7 @@ one() {
   echo "=== $name: $icedem run $case_file $* (limit ${budget} s)" | tee -a "$log"
   mpirun -np 1 "$icedem" run "$case_file" --out "$work/$name" --overwrite \
     --set run.backend="$backend" "$@" > "$work/$name.log" 2>&1 &
-  local pid=$!
-  local waited=0
-  while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt "$budget" ]; do sleep 2; waited=$((waited + 2)); done
-  if kill -0 "$pid" 2>/dev/null; then
-    pkill -USR1 -f "^([^ ]*/)?icedem run" || true
-    for _ in $(seq 1 60); do kill -0 "$pid" 2>/dev/null || break; sleep 1; done
-  fi
-  wait "$pid"; local rc=$?
+  finish "$!" "$budget" run; local rc=$?
   cp "$work/$name/history.h5" "$OUT/$name.h5" 2>/dev/null || true
   echo "$name: exit $rc, wall $(( $(date +%s) - t0 )) s; $(grep -E '^t = ' "$work/$name.log" | tail -n 1)" | tee -a "$log"
   grep -E "error|warning|wall time" "$work/$name.log" | tail -n 3 | tee -a "$log"
@@ -76,13 +82,7 @@ more() {  # continue NAME from its checkpoint
   local budget; budget=$(left)
   echo "=== ${name}_more: restart $work/$name (limit ${budget} s)" | tee -a "$log"
   mpirun -np 1 "$icedem" restart "$work/$name" > "$work/${name}_more.log" 2>&1 &
-  local pid=$! waited=0
-  while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt "$budget" ]; do sleep 2; waited=$((waited + 2)); done
-  if kill -0 "$pid" 2>/dev/null; then
-    pkill -USR1 -f "^([^ ]*/)?icedem restart" || true
-    for _ in $(seq 1 60); do kill -0 "$pid" 2>/dev/null || break; sleep 1; done
-  fi
-  wait "$pid"; local rc=$?
+  finish "$!" "$budget" restart; local rc=$?
   cp "$work/$name/history.h5" "$OUT/$name.h5" 2>/dev/null || true
   echo "${name}_more: exit $rc, wall $(( $(date +%s) - t0 )) s; $(grep -E '^t = ' "$work/${name}_more.log" | tail -n 1)" | tee -a "$log"
 }
