@@ -6,6 +6,8 @@
 /// ranks that hold a pair compute the same numbers and the same break
 /// decision, and the sum for a particle does not depend on the rank count.
 /// Each particle writes only its own force and its own slots: no races.
+/// The CPU backend evaluates each pair once instead (kernels/pair_forces.hpp)
+/// through the same pair functions below and sums in the same order.
 #include <cstdint>
 
 #include "icedem/core/hd.hpp"
@@ -110,6 +112,114 @@ ICEDEM_HD ICEDEM_INLINE void storeForceAndTorque(const ParticleView& p, int i, c
   p.tz[i] = t.z;
 }
 
+/// One bond's step in canonical order (a = lower gid) from the state in
+/// `slot`: the state before (`was`, as loadBond gave it) and after, the
+/// failure (kFailNone when the bond holds) and, when it holds, its forces.
+/// The per-particle sum (BondForceSum) and the CPU's once-per-pair pass
+/// (kernels/pair_forces.hpp) both evaluate a bond through it.
+struct BondStep {
+  BondState was, st;
+  int failure;
+  BondForces F;
+};
+
+// Inlined on the host too: returned through memory, its ~35 doubles cost
+// more than the call saves.
+#if defined(__CUDACC__)
+#define ICEDEM_PAIR_INLINE ICEDEM_INLINE
+#else
+#define ICEDEM_PAIR_INLINE inline __attribute__((always_inline))
+#endif
+ICEDEM_HD ICEDEM_PAIR_INLINE BondStep stepBond(const ParticleView& p, const StepParams& s, int a,
+                                               int b, int slot) {
+  BondStep r;
+  const PairKinematics q = pairKinematics(p, a, b, s.radius);
+  r.was = loadBond(p, slot);
+  r.st = r.was;
+  const BondLoad L = parallelBond(s.bond, q.n, q.dist, q.v_rel, q.w_rel, r.st, s.dt, q.spin_n);
+  r.failure = s.hybrid
+                  ? s.hybrid_failure.update(r.st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s)
+                  : s.mohr_coulomb.failure(L.sigma, L.tau, L.sigma_c);
+  if (r.failure == kFailNone) r.F = bondForces(L, r.st.damage, s.radius, s.radius, q.n);
+  return r;
+}
+
+/// The contact slot of particle i that holds partner gj, or -1; `free_c`
+/// gets the first empty slot before it (all slots when there is none).
+ICEDEM_HD ICEDEM_INLINE int findContactSlot(const ParticleView& p, int i, int64_t gj, int& free_c) {
+  free_c = -1;
+  for (int m = 0; m < kMaxContacts; ++m) {
+    const int64_t pm = p.contact_partner[contactSlot(p, i, m)];
+    if (pm == gj) return m;
+    if (pm < 0 && free_c < 0) free_c = m;
+  }
+  return -1;
+}
+
+/// Frees the contact slots of particle i not in `seen` (pairs that stopped
+/// touching). An empty slot already holds partner -1 and zero displacement,
+/// so only occupied ones are written (the same memory, 32 bytes less
+/// traffic an empty slot).
+ICEDEM_HD ICEDEM_INLINE void freeUnseenContacts(const ParticleView& p, int i, unsigned seen) {
+  for (int m = 0; m < kMaxContacts; ++m) {
+    if (seen & (1u << m)) continue;
+    const int q = contactSlot(p, i, m);
+    if (p.contact_partner[q] < 0) continue;
+    p.contact_partner[q] = -1;
+    p.cs_x[q] = 0.0;
+    p.cs_y[q] = 0.0;
+    p.cs_z[q] = 0.0;
+  }
+}
+
+/// Steps 3-5 of a particle's force, after its pairs: the pile, water and
+/// the boundary rows, added to f, t and fn_sum; writes the particle's pile
+/// outputs and pile-contact history.
+ICEDEM_HD ICEDEM_INLINE void addPileWaterBoundary(const ParticleView& p, const StepParams& s, int i,
+                                                  Vec3& f, Vec3& t, double& fn_sum) {
+  const double r = s.radius;
+  const Vec3 xi = positionOf(p, i), vi = velocityOf(p, i), wi = spinOf(p, i);
+
+  // 3. The pile (physics.md §8).
+  double pfx = 0.0, pfy = 0.0, pmz = 0.0;
+  int touch = 0;
+  if (s.pile_active) {
+    const PileGap g = pileGap(s.pile, xi, r);
+    Vec3 ds{p.pds_x[i], p.pds_y[i], p.pds_z[i]};
+    if (g.overlap > 0.0) {
+      const PileContactLoad L = pileContact(s.pile_contact, s.pile, g, xi, r, vi, wi, ds, s.dt);
+      f += L.force;
+      t += L.torque;
+      pfx = L.on_pile.x;
+      pfy = L.on_pile.y;
+      pmz = L.mz;
+      touch = 1;
+      fn_sum += norm(L.force);
+    } else {
+      ds = {0.0, 0.0, 0.0};
+    }
+    p.pds_x[i] = ds.x;
+    p.pds_y[i] = ds.y;
+    p.pds_z[i] = ds.z;
+  }
+
+  // 4. Water: buoyancy, drag and drag moment (eq. 2).
+  const HydroLoad h = hydroLoad(s.water, r, xi, vi, wi, Vec3{s.current_speed, 0.0, 0.0});
+  f += h.force;
+  t += h.torque;
+
+  // 5. Far-field boundary rows: y and z held to the reference lattice
+  // position by the bonds' spring and damper (physics.md §7).
+  if (p.flags[i] & kFlagBoundary) {
+    f.y += -s.boundary_kn * (xi.y - p.y0[i]) - s.boundary_cn * vi.y;
+    f.z += -s.boundary_kn * (xi.z - p.z0[i]) - s.boundary_cn * vi.z;
+  }
+  p.pile_fx[i] = pfx;
+  p.pile_fy[i] = pfy;
+  p.pile_mz[i] = pmz;
+  p.pile_touch[i] = touch;
+}
+
 /// First half of a particle's force: gravity and its parallel bonds. It
 /// leaves the partial sums in fx..tz (exact doubles), the failures and the
 /// missing partners; ContactForceSum adds the rest. The GPU may run the two
@@ -120,7 +230,6 @@ struct BondForceSum {
   StepParams s;
 
   ICEDEM_HD void operator()(int i) const {
-    const double r = s.radius;
     const int64_t gi = p.gid[i];
     Vec3 f{0.0, 0.0, -s.mass * s.gravity};
     Vec3 t{0.0, 0.0, 0.0};
@@ -136,21 +245,15 @@ struct BondForceSum {
         continue;
       }
       const bool i_is_a = gi < p.gid[j];
-      const PairKinematics q = i_is_a ? pairKinematics(p, i, j, r) : pairKinematics(p, j, i, r);
-      const BondState was = loadBond(p, slot);
-      BondState st = was;
-      const BondLoad L = parallelBond(s.bond, q.n, q.dist, q.v_rel, q.w_rel, st, s.dt, q.spin_n);
-      const int failure =
-          s.hybrid ? s.hybrid_failure.update(st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s)
-                   : s.mohr_coulomb.failure(L.sigma, L.tau, L.sigma_c);
-      storeBond(p, slot, was, st);
-      if (failure != kFailNone) {
+      const BondStep bs = stepBond(p, s, i_is_a ? i : j, i_is_a ? j : i, slot);
+      storeBond(p, slot, bs.was, bs.st);
+      if (bs.failure != kFailNone) {
         // Irreversible; counted once, by the lower gid, with its cause.
         p.bond_status[slot] = kBondBroken;
-        if (i_is_a) fails = tallyFailure(fails, failure);
+        if (i_is_a) fails = tallyFailure(fails, bs.failure);
         continue;
       }
-      const BondForces F = bondForces(L, st.damage, r, r, q.n);
+      const BondForces& F = bs.F;
       if (i_is_a) {
         f += F.force_a;
         t += F.torque_a;
@@ -197,15 +300,8 @@ struct ContactForceSum {
       const PairKinematics q = pairKinematics(p, a, b, r);
       const double overlap = 2.0 * r - q.dist;
       if (!(overlap > 0.0)) continue;
-      int c = -1, free_c = -1;
-      for (int m = 0; m < kMaxContacts; ++m) {
-        const int64_t pm = p.contact_partner[contactSlot(p, i, m)];
-        if (pm == gj) {
-          c = m;
-          break;
-        }
-        if (pm < 0 && free_c < 0) free_c = m;
-      }
+      int free_c;
+      int c = findContactSlot(p, i, gj, free_c);
       Vec3 ds{0.0, 0.0, 0.0};
       if (c >= 0) {
         const int cq = contactSlot(p, i, c);
@@ -232,61 +328,11 @@ struct ContactForceSum {
       p.cs_z[cq] = ds.z;
       seen |= (1u << c);
     }
-    // Free the slots of pairs that stopped touching. An empty slot already
-    // holds partner -1 and zero displacement, so only occupied ones are
-    // written (the same memory, 32 bytes less traffic an empty slot).
-    for (int m = 0; m < kMaxContacts; ++m) {
-      if (seen & (1u << m)) continue;
-      const int q = contactSlot(p, i, m);
-      if (p.contact_partner[q] < 0) continue;
-      p.contact_partner[q] = -1;
-      p.cs_x[q] = 0.0;
-      p.cs_y[q] = 0.0;
-      p.cs_z[q] = 0.0;
-    }
-
-    const Vec3 xi = positionOf(p, i), vi = velocityOf(p, i), wi = spinOf(p, i);
-
-    // 3. The pile (physics.md §8).
-    double pfx = 0.0, pfy = 0.0, pmz = 0.0;
-    int touch = 0;
-    if (s.pile_active) {
-      const PileGap g = pileGap(s.pile, xi, r);
-      Vec3 ds{p.pds_x[i], p.pds_y[i], p.pds_z[i]};
-      if (g.overlap > 0.0) {
-        const PileContactLoad L = pileContact(s.pile_contact, s.pile, g, xi, r, vi, wi, ds, s.dt);
-        f += L.force;
-        t += L.torque;
-        pfx = L.on_pile.x;
-        pfy = L.on_pile.y;
-        pmz = L.mz;
-        touch = 1;
-        fn_sum += norm(L.force);
-      } else {
-        ds = {0.0, 0.0, 0.0};
-      }
-      p.pds_x[i] = ds.x;
-      p.pds_y[i] = ds.y;
-      p.pds_z[i] = ds.z;
-    }
-
-    // 4. Water: buoyancy, drag and drag moment (eq. 2).
-    const HydroLoad h = hydroLoad(s.water, r, xi, vi, wi, Vec3{s.current_speed, 0.0, 0.0});
-    f += h.force;
-    t += h.torque;
-
-    // 5. Far-field boundary rows: y and z held to the reference lattice
-    // position by the bonds' spring and damper (physics.md §7).
-    if (p.flags[i] & kFlagBoundary) {
-      f.y += -s.boundary_kn * (xi.y - p.y0[i]) - s.boundary_cn * vi.y;
-      f.z += -s.boundary_kn * (xi.z - p.z0[i]) - s.boundary_cn * vi.z;
-    }
+    // Free the slots of pairs that stopped touching.
+    freeUnseenContacts(p, i, seen);
+    addPileWaterBoundary(p, s, i, f, t, fn_sum);
 
     storeForceAndTorque(p, i, f, t);
-    p.pile_fx[i] = pfx;
-    p.pile_fy[i] = pfy;
-    p.pile_mz[i] = pmz;
-    p.pile_touch[i] = touch;
     p.overflow[i] = overflow;
     p.contact_force[i] = fn_sum;
   }
