@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "icedem/number_text.hpp"
+#include "icedem/pair_lists.hpp"
 #include "icedem/particle_store.hpp"
 
 namespace icedem {
@@ -203,9 +204,9 @@ std::vector<std::string> inputWarnings(const Config& c, const ModelParameters& m
 
 double bytesPerParticle() {
   // The state (migration record), bond and neighbour indices, counters and
-  // per-step scratch arrays of ParticleStore.
+  // per-step scratch arrays of ParticleStore, and the CPU's pair scratch.
   return kParticleRecordWords * 8.0 + kMaxBonds * 4.0 + kMaxNeighbors * 4.0 + 4 + 10 * 8.0 +
-         4 * 4.0;
+         4 * 4.0 + PairLists::bytesPerParticle();
 }
 
 double estimatedBytesPerRank(double count, int ranks) {

@@ -10,6 +10,7 @@
 
 #include "icedem/kernels/neighbors.hpp"
 #include "icedem/kernels/step_params.hpp"
+#include "icedem/pair_lists.hpp"
 #include "icedem/particle_store.hpp"
 
 namespace icedem {
@@ -60,7 +61,9 @@ class ParticleSystem {
 
   virtual void kickDrift(const StepParams& s, double speed_mid);
   /// Forces of the owned particles of `part` (the parts are those of the
-  /// last buildNeighbors).
+  /// last buildNeighbors). The CPU evaluates each pair once: a Halo call
+  /// must follow the Interior call of the same step (pairs of an Interior
+  /// and a Halo particle are evaluated in the Interior part).
   virtual void computeForces(const StepParams& s, ForcePart part);
   void computeForces(const StepParams& s) { computeForces(s, ForcePart::All); }
   /// The owned particles of a part, ascending, on the host (tests, counts).
@@ -136,6 +139,7 @@ class ParticleSystem {
   std::vector<int32_t> m_halo_mark, m_interior_mark;      ///< MarkHaloDependent, per owned particle
   std::vector<int32_t> m_part_list[2];                    ///< Interior, Halo particles (ascending)
   std::vector<double> m_refresh_out[2], m_refresh_in[2];  ///< ghost refresh, per side
+  PairLists m_pairs;  ///< the CPU's once-per-pair force evaluation (kernels/pair_forces.hpp)
 };
 
 }  // namespace icedem

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "icedem/core/for_each_host.hpp"
 #include "icedem/kernels/forces.hpp"
@@ -21,13 +22,23 @@ void ParticleSystem::kickDrift(const StepParams& s, double speed_mid) {
 
 void ParticleSystem::computeForces(const StepParams& s, ForcePart part) {
   ParticleView v = m_host.view();
+  // Each pair once (kernels/pair_forces.hpp: the same bits as ComputeForces
+  // on every particle), pairs of the part's evaluating particles first.
+  if (!m_pairs.builtFor(v.n_owned, v.n_total))
+    throw std::logic_error("computeForces: the pair lists are not those of the particles");
+  if (part != ForcePart::Halo) m_pairs.beginStep();
+  const PairView q = m_pairs.view();
+  const int first = part == ForcePart::Halo ? 1 : 0, last = part == ForcePart::Interior ? 1 : 2;
+  const int b0 = m_pairs.bondBegin(first), b1 = m_pairs.bondBegin(last);
+  const int c0 = m_pairs.contactBegin(first), c1 = m_pairs.contactBegin(last);
+  forEachHost(b1 - b0, OffsetBy<BondPairPass>{b0, BondPairPass{v, s, q}});
+  forEachHost(c1 - c0, OffsetBy<ContactPairPass>{c0, ContactPairPass{v, s, q}});
   if (part == ForcePart::All) {
-    forEachHost(v.n_owned, ComputeForces{v, s});
+    forEachHost(v.n_owned, GatherForces{v, s, q, nullptr});
     return;
   }
   const std::vector<int32_t>& list = m_part_list[forcePartIndex(part)];
-  forEachHost(static_cast<int>(list.size()),
-              OverList<ComputeForces>{list.data(), ComputeForces{v, s}});
+  forEachHost(static_cast<int>(list.size()), GatherForces{v, s, q, list.data()});
 }
 
 std::vector<int32_t> ParticleSystem::forcePartList(ForcePart part) {
@@ -136,6 +147,7 @@ int64_t ParticleSystem::buildNeighbors(const NeighborBuild& nb) {
   forEachHost(v.n_owned, MarkHaloDependent{v, m_halo_mark.data(), m_interior_mark.data()});
   for (std::vector<int32_t>& l : m_part_list) l.clear();
   for (size_t i = 0; i < no; ++i) m_part_list[m_halo_mark[i]].push_back(static_cast<int32_t>(i));
+  m_pairs.build(v, m_halo_mark.data());
   int64_t over = 0;
   for (int i = 0; i < v.n_owned; ++i) over += v.overflow[i];
   return over;
@@ -178,6 +190,7 @@ void ParticleSystem::packParticles(const std::vector<int32_t>& idx, std::vector<
 
 void ParticleSystem::replaceOwned(const std::vector<int32_t>& keep,
                                   const std::vector<double>& arrivals) {
+  m_pairs.invalidate();
   const int kept = static_cast<int>(keep.size());
   for (int k = 0; k < kept; ++k)
     if (keep[static_cast<size_t>(k)] != k) copyParticle(m_host, keep[static_cast<size_t>(k)], k);
@@ -188,6 +201,7 @@ void ParticleSystem::replaceOwned(const std::vector<int32_t>& keep,
 }
 
 void ParticleSystem::resizeGhosts(int n_ghosts) {
+  m_pairs.invalidate();
   m_host.resize(m_host.nOwned(), m_host.nOwned() + n_ghosts);
 }
 

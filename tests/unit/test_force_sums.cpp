@@ -1,12 +1,13 @@
 /// \file test_force_sums.cpp
 /// The assembled force kernels (BondForceSum, ContactForceSum through
-/// ComputeForces, kernels/forces.hpp) on two- and three-particle
-/// configurations run through the CPU backend, in the manner of HOOMD-blue's
-/// and CabanaPD's small-configuration tests: Newton's third law, the same
-/// bits when two gids swap, a pair's sum independent of the other pairs, a
-/// contact slot freed, the 17th contact's overflow, a failure counted once,
-/// and the restitution of a simulated collision against the closed form of
-/// the law the code builds.
+/// ComputeForces, kernels/forces.hpp; the CPU's once-per-pair evaluation,
+/// kernels/pair_forces.hpp) on small configurations run through the CPU
+/// backend, in the manner of HOOMD-blue's and CabanaPD's small-configuration
+/// tests: Newton's third law, the same bits when two gids swap, a pair's sum
+/// independent of the other pairs, a contact slot freed, the 17th contact's
+/// overflow, a failure counted once, the restitution of a simulated
+/// collision against the closed form of the law the code builds, and the
+/// pair-once evaluation against ComputeForces on every particle, bit for bit.
 ///
 /// The laws come from the configuration through deriveModel, as in a run, so
 /// the tests hold whatever the damping and failure constants are: each
@@ -18,11 +19,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "icedem/config.hpp"
+#include "icedem/core/for_each_host.hpp"
+#include "icedem/kernels/forces.hpp"
 #include "icedem/kernels/step_params.hpp"
 #include "icedem/model_parameters.hpp"
 #include "icedem/particle_system.hpp"
@@ -600,6 +604,110 @@ TEST(ForceSums, SimulatedRestitutionIsTheClampedDashpotsClosedForm) {
     EXPECT_NEAR(e, expected, bound(refine)) << "dt/" << refine;
   }
   EXPECT_GT(std::fabs(expected - unclamped), 100 * bound(256));
+}
+
+// --- Once per pair = ComputeForces on every particle, bit for bit -------------
+
+/// The evaluation the GPU runs (and the CPU ran before pair-once): every
+/// particle evaluates each of its pairs itself (ComputeForces).
+class PerParticleSystem : public ParticleSystem {
+ public:
+  using ParticleSystem::computeForces;
+  using ParticleSystem::ParticleSystem;
+  void computeForces(const StepParams& s, ForcePart) override {
+    const ParticleView v = host().view();
+    forEachHost(v.n_owned, ComputeForces{v, s});
+  }
+};
+
+template <class T>
+bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+/// Every state field and per-step output of the two stores, as bytes.
+std::vector<std::string> differingFields(const ParticleStore& a, const ParticleStore& b) {
+  std::vector<std::string> out;
+#define ICEDEM_CMP(name) \
+  if (!sameBytes(a.name, b.name)) out.push_back(#name);
+  ICEDEM_PARTICLE_REALS(ICEDEM_CMP)
+  ICEDEM_BOND_REALS(ICEDEM_CMP)
+  ICEDEM_CONTACT_REALS(ICEDEM_CMP)
+  ICEDEM_CMP(bond_partner)
+  ICEDEM_CMP(bond_status)
+  ICEDEM_CMP(contact_partner)
+  ICEDEM_CMP(pile_fx)
+  ICEDEM_CMP(pile_fy)
+  ICEDEM_CMP(pile_mz)
+  ICEDEM_CMP(contact_force)
+  ICEDEM_CMP(pile_touch)
+  ICEDEM_CMP(failures)
+  ICEDEM_CMP(overflow)
+  ICEDEM_CMP(missing)
+#undef ICEDEM_CMP
+  return out;
+}
+
+// A crowd of 17 around a centre (its 17th contact has no slot, so the two
+// ends of that pair keep different histories: the pair-once pass must
+// evaluate each end from its own), the centre bonded to six of them and
+// three pairs of the outer ones bonded, one of those pairs flying apart (it
+// softens and breaks), all moving and spinning: 60 steps of the run's
+// integrator with each evaluation, every field compared after every step.
+TEST(ForceSums, PairOnceEqualsComputeForcesOnEveryParticle) {
+  for (const char* model : {"hybrid", "mohr_coulomb"}) {
+    const Config c = demoCase({std::string("bond.model=") + model});
+    const ModelParameters m = deriveModel(c);
+    const StepParams s = freeSpaceParams(c, m);
+    const double r = m.radius;
+    const Vec3 centre{0.0, 0.0, airZ(m)};
+    std::vector<Body> bodies = {{8, centre, {0.001, 0.0, 0.0}, {0.2, -0.1, 0.3}}};
+    int64_t g = 0;
+    int k = 0;
+    for (const Vec3& d : sphereDirections(kMaxContacts + 1)) {
+      if (g == 8) ++g;
+      // Outward and sideways at a few cm/s, spinning: every term acts.
+      const Vec3 side = cross(d, kAxis);
+      bodies.push_back({g++, centre + (1.9 * r) * d, 0.01 * d + (0.003 * (k % 3)) * side,
+                        (0.5 * ((k % 5) - 2)) * kT1});
+      ++k;
+    }
+    std::vector<std::pair<int, int>> bonds = {{0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}, {0, 6}};
+    for (int a : {7, 9, 11}) {
+      // Outer neighbours bonded where they are closest.
+      int best = -1;
+      double best_d = 1e300;
+      for (int b = 1; b < static_cast<int>(bodies.size()); ++b) {
+        if (b == a || b <= 6) continue;
+        const double dd = norm(bodies[static_cast<size_t>(b)].x - bodies[static_cast<size_t>(a)].x);
+        if (dd < best_d) best_d = dd, best = b;
+      }
+      bonds.push_back({a, best});
+    }
+    // The first outer pair flies apart fast: tension past the strength.
+    const int fa = bonds[6].first, fb = bonds[6].second;
+    const Vec3 apart = unit(bodies[static_cast<size_t>(fb)].x - bodies[static_cast<size_t>(fa)].x);
+    bodies[static_cast<size_t>(fb)].v = bodies[static_cast<size_t>(fb)].v + 0.5 * apart;
+    ParticleSystem once = makeSystem(m, bodies, bonds, g);
+    PerParticleSystem each(g);
+    static_cast<ParticleSystem&>(each) = once;
+    int64_t failures = 0, overflow = 0, history_steps = 0;
+    for (int n = 0; n < 60; ++n) {
+      step(once, s);
+      step(each, s);
+      const std::vector<std::string> diff = differingFields(once.host(), each.host());
+      ASSERT_TRUE(diff.empty()) << model << " step " << n << ": " << diff.front() << " differs";
+      failures += once.counts().failures;
+      overflow += once.counts().overflow;
+      double hist = 0.0;
+      for (double v : once.host().cs_x) hist += std::fabs(v);
+      history_steps += hist > 0.0;
+    }
+    // Not vacuous: a bond broke, a contact found no slot, histories built up.
+    EXPECT_GE(failures, 1) << model;
+    EXPECT_GE(overflow, 1) << model;
+    EXPECT_GE(history_steps, 2) << model;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,281 @@
+#pragma once
+/// \file pair_forces.hpp
+/// The CPU's force evaluation: each pair once per rank, then a per-particle
+/// gather, with the same bits as ComputeForces (kernels/forces.hpp), which
+/// evaluates every pair from both of its particles.
+///
+/// How the bits stay those of ComputeForces, on any number of ranks:
+/// - A pair is evaluated through the same functions (stepBond,
+///   pairKinematics, linearContact) in canonical order (a = lower gid), from
+///   the same inputs, so its result is the one either particle would compute.
+/// - The pair pass writes each end's contribution (the force and torque on
+///   that particle: +force_a or -force_a, which is exact) into a slot of that
+///   end: bonds into a per-bond-slot record, contacts into a record the end's
+///   neighbour slot points to. It adds nothing.
+/// - The gather then sums, for each particle, gravity, its bond slots in slot
+///   order and its touching neighbours in neighbour (gid) order, then the
+///   pile, water and boundary rows: the additions ComputeForces makes, in its
+///   order, of the same terms. Which particle, rank or pass evaluated a pair
+///   does not enter the sums.
+/// - The bond state is in both ends' slots (ARCHITECTURE.md): the pass loads
+///   the evaluating end's copy (both copies are the same bits) and stores the
+///   result into both, as each end would have stored it; a break is written
+///   to both slots. Contact histories stay keyed by gid in each end's slots:
+///   the pass reads each end's copy and, in the rare case the two differ (one
+///   end had no free slot, so its history restarted), evaluates each end from
+///   its own copy; the gather files the new history into the end's slots in
+///   neighbour order, as ComputeForces does, so slot numbers are the same.
+/// - A pair whose partner is a ghost, or not listed back by its partner, is
+///   one-sided: only the owned, listing end gets its result (the other rank,
+///   or nobody, evaluates the other end), as before.
+/// The pair lists are built with the neighbour lists (PairLists).
+#include <cstdint>
+
+#include "icedem/core/hd.hpp"
+#include "icedem/core/vec3.hpp"
+#include "icedem/kernels/forces.hpp"
+#include "icedem/kernels/step_params.hpp"
+#include "icedem/particle_view.hpp"
+
+namespace icedem {
+
+/// A bonded pair of one rank: e0 evaluates it (owned), e1 is the partner
+/// (owned or ghost); s0, s1 their bond slots (s1 = -1: one-sided).
+struct BondPair {
+  int32_t e0, e1, s0, s1;
+};
+
+/// A listed pair: e0 evaluates it (owned), e1 the partner; two_sided: e1 is
+/// owned and lists e0, so it takes the result too.
+struct ContactPair {
+  int32_t e0, e1, two_sided, pad;
+};
+
+/// What one end of a bond gets this step (per bond slot).
+struct BondEnd {
+  Vec3 f, t;
+};
+
+/// One evaluated touching pair: the results for both ends, and each end's
+/// contact slot holding the pair's history at the start of the step (-1:
+/// none). When the two ends' histories differed, the pair has two records:
+/// the first for e0, the second for e1.
+struct ContactRecord {
+  Vec3 force_a, torque_a, torque_b;
+  Vec3 ds;  ///< the new history
+  double fn;
+  int32_t slot0, slot1;
+};
+
+/// The CPU's scratch for one force evaluation, as plain pointers.
+struct PairView {
+  const BondPair* bond_pairs = nullptr;
+  const ContactPair* contact_pairs = nullptr;
+  BondEnd* bond_end = nullptr;       ///< per bond slot
+  int8_t* bond_fail = nullptr;       ///< per bond slot: failure cause this step, 0 none
+  const int32_t* nbr_end = nullptr;  ///< per neighbour slot: 2 x pair + end (0: e0, 1: e1)
+  int32_t* contact_rec = nullptr;    ///< per contact pair: 2 x record + diverged, -1 apart
+  ContactRecord* records = nullptr;  ///< 2 per contact pair at most
+  int32_t* record_count = nullptr;   ///< records handed out this step
+};
+
+/// A pair-pass body run over pairs [offset, offset + n) of a list.
+template <class Body>
+struct OffsetBy {
+  int offset;
+  Body body;
+  void operator()(int k) const { body(offset + k); }
+};
+
+/// Evaluates bonded pair k once: both ends' state, status and contribution.
+struct BondPairPass {
+  ParticleView p;
+  StepParams s;
+  PairView q;
+  void operator()(int k) const {
+    const BondPair b = q.bond_pairs[k];
+    if (p.bond_status[b.s0] != kBondIntact) return;  // broke in an earlier step
+    const bool e0_is_a = p.gid[b.e0] < p.gid[b.e1];
+    const BondStep bs = stepBond(p, s, e0_is_a ? b.e0 : b.e1, e0_is_a ? b.e1 : b.e0, b.s0);
+    storeBond(p, b.s0, bs.was, bs.st);
+    if (b.s1 >= 0) storeBond(p, b.s1, bs.was, bs.st);
+    if (bs.failure != kFailNone) {
+      // Irreversible; the gather counts it once, at the lower gid.
+      p.bond_status[b.s0] = kBondBroken;
+      q.bond_fail[b.s0] = static_cast<int8_t>(bs.failure);
+      if (b.s1 >= 0) {
+        p.bond_status[b.s1] = kBondBroken;
+        q.bond_fail[b.s1] = static_cast<int8_t>(bs.failure);
+      }
+      return;
+    }
+    const BondEnd on_a{bs.F.force_a, bs.F.torque_a}, on_b{-bs.F.force_a, bs.F.torque_b};
+    q.bond_end[b.s0] = e0_is_a ? on_a : on_b;
+    if (b.s1 >= 0) q.bond_end[b.s1] = e0_is_a ? on_b : on_a;
+  }
+};
+
+/// The history particle i keeps for partner gj (zero without a slot) and
+/// the slot holding it (-1).
+inline Vec3 contactHistory(const ParticleView& p, int i, int64_t gj, int32_t& slot) {
+  int free_c;
+  slot = findContactSlot(p, i, gj, free_c);
+  if (slot < 0) return {0.0, 0.0, 0.0};
+  const int cq = contactSlot(p, i, slot);
+  return {p.cs_x[cq], p.cs_y[cq], p.cs_z[cq]};
+}
+
+inline bool sameBits(const Vec3& u, const Vec3& v) {
+  // Bit patterns, not values: -0.0 and 0.0 must not be taken for each other.
+  const double a[3] = {u.x, u.y, u.z}, b[3] = {v.x, v.y, v.z};
+  for (int d = 0; d < 3; ++d) {
+    uint64_t x, y;
+    __builtin_memcpy(&x, &a[d], 8);
+    __builtin_memcpy(&y, &b[d], 8);
+    if (x != y) return false;
+  }
+  return true;
+}
+
+/// Evaluates listed pair k once if it touches (ComputeForces' test, in
+/// canonical order), into one record (two if the ends' histories differ).
+struct ContactPairPass {
+  ParticleView p;
+  StepParams s;
+  PairView q;
+  void operator()(int k) const {
+    const ContactPair c = q.contact_pairs[k];
+    const int64_t g0 = p.gid[c.e0], g1 = p.gid[c.e1];
+    const bool e0_is_a = g0 < g1;
+    const int a = e0_is_a ? c.e0 : c.e1, b = e0_is_a ? c.e1 : c.e0;
+    const double r = s.radius;
+    const double ddx = p.x[b] - p.x[a], ddy = p.y[b] - p.y[a], ddz = p.z[b] - p.z[a];
+    q.contact_rec[k] = -1;
+    if (!(ddx * ddx + ddy * ddy + ddz * ddz < 4.0 * r * r)) return;
+    const PairKinematics kin = pairKinematics(p, a, b, r);
+    const double overlap = 2.0 * r - kin.dist;
+    if (!(overlap > 0.0)) return;
+    int32_t slot0, slot1 = -1;
+    const Vec3 ds0 = contactHistory(p, c.e0, g1, slot0);
+    Vec3 ds1 = ds0;
+    if (c.two_sided) ds1 = contactHistory(p, c.e1, g0, slot1);
+    const bool diverged = !sameBits(ds0, ds1);
+    const int32_t need = diverged ? 2 : 1;
+    int32_t rec;
+#pragma omp atomic capture
+    {
+      rec = *q.record_count;
+      *q.record_count += need;
+    }
+    // Records are handed out in no fixed order under OpenMP; they are only
+    // storage, found through contact_rec: the sums do not depend on it.
+    ContactRecord& o = q.records[rec];
+    o.ds = ds0;
+    const ContactResult cr =
+        linearContact(s.ice_contact, overlap, kin.n, r, r, kin.v_rel, o.ds, s.dt);
+    o.force_a = cr.force_a;
+    o.torque_a = cr.torque_a;
+    o.torque_b = cr.torque_b;
+    o.fn = cr.fn;
+    o.slot0 = slot0;
+    o.slot1 = slot1;
+    if (diverged) {
+      ContactRecord& o1 = q.records[rec + 1];
+      o1.ds = ds1;
+      const ContactResult c1 =
+          linearContact(s.ice_contact, overlap, kin.n, r, r, kin.v_rel, o1.ds, s.dt);
+      o1.force_a = c1.force_a;
+      o1.torque_a = c1.torque_a;
+      o1.torque_b = c1.torque_b;
+      o1.fn = c1.fn;
+      o1.slot0 = slot0;
+      o1.slot1 = slot1;
+    }
+    q.contact_rec[k] = 2 * rec + (diverged ? 1 : 0);
+  }
+};
+
+/// The force on owned particle list[k] (k itself without a list) from the
+/// pair passes' records, in ComputeForces' order; then its pile, water and
+/// boundary terms. Writes what ComputeForces writes.
+struct GatherForces {
+  ParticleView p;
+  StepParams s;
+  PairView q;
+  const int32_t* list = nullptr;
+  void operator()(int k) const {
+    const int i = list ? list[k] : k;
+    const int64_t gi = p.gid[i];
+    Vec3 f{0.0, 0.0, -s.mass * s.gravity};
+    Vec3 t{0.0, 0.0, 0.0};
+    int fails = 0, missing = 0, overflow = 0;
+
+    // 1. Bonds in slot order.
+    for (int m = 0; m < kMaxBonds; ++m) {
+      const int slot = bondSlot(p, i, m);
+      const int status = p.bond_status[slot];
+      if (status == kBondIntact) {
+        if (p.bond_local[slot] < 0) {
+          ++missing;
+          continue;
+        }
+        f += q.bond_end[slot].f;
+        t += q.bond_end[slot].t;
+      } else if (q.bond_fail[slot] != 0) {
+        // Broke this step: counted once, by the lower gid, with its cause.
+        if (gi < p.bond_partner[slot]) fails = tallyFailure(fails, q.bond_fail[slot]);
+        q.bond_fail[slot] = 0;
+      }
+    }
+
+    // 2. Touching neighbours in neighbour (gid) order; the new histories
+    // go into the slots ComputeForces would choose.
+    unsigned seen = 0u;
+    double fn_sum = 0.0;
+    const int nn = p.nbr_count[i];
+    for (int m = 0; m < nn; ++m) {
+      const int ns = neighborSlot(p, i, m);
+      const int32_t pe = q.nbr_end[ns];
+      const int32_t rc = q.contact_rec[pe >> 1];
+      if (rc < 0) continue;
+      const int end = pe & 1;
+      const ContactRecord& o = q.records[(rc >> 1) + ((rc & 1) ? end : 0)];
+      const bool i_is_a = gi < p.gid[p.nbr[ns]];
+      if (i_is_a) {
+        f += o.force_a;
+        t += o.torque_a;
+      } else {
+        f -= o.force_a;
+        t += o.torque_b;
+      }
+      fn_sum += o.fn;
+      int c = end ? o.slot1 : o.slot0;
+      if (c < 0) {
+        // A new contact: the first free slot now (earlier neighbours of
+        // this gather may have taken some), as ComputeForces picks it.
+        for (int u = 0; u < kMaxContacts && c < 0; ++u)
+          if (p.contact_partner[contactSlot(p, i, u)] < 0) c = u;
+      }
+      if (c < 0) {
+        ++overflow;  // no slot: the history restarts next step (reported)
+        continue;
+      }
+      const int cq = contactSlot(p, i, c);
+      p.contact_partner[cq] = p.gid[p.nbr[ns]];
+      p.cs_x[cq] = o.ds.x;
+      p.cs_y[cq] = o.ds.y;
+      p.cs_z[cq] = o.ds.z;
+      seen |= (1u << c);
+    }
+    freeUnseenContacts(p, i, seen);
+    addPileWaterBoundary(p, s, i, f, t, fn_sum);
+
+    storeForceAndTorque(p, i, f, t);
+    p.failures[i] = fails;
+    p.missing[i] = missing;
+    p.overflow[i] = overflow;
+    p.contact_force[i] = fn_sum;
+  }
+};
+
+}  // namespace icedem

@@ -1,0 +1,84 @@
+#pragma once
+/// \file pair_lists.hpp
+/// The CPU backend's lists of the pairs one rank evaluates, each pair once
+/// (kernels/pair_forces.hpp), and the scratch their results go to. Built
+/// with the neighbour lists; valid until the next build.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "icedem/kernels/pair_forces.hpp"
+#include "icedem/particle_view.hpp"
+
+namespace icedem {
+
+/// An uninitialised array of trivial T: pages never written are never
+/// touched. A copy gets its own array of the same size, contents undefined
+/// (scratch that each step writes before reading).
+template <class T>
+class ScratchArray {
+ public:
+  ScratchArray() = default;
+  ScratchArray(const ScratchArray& o) { reserve(o.m_size); }
+  ScratchArray& operator=(const ScratchArray& o) {
+    if (this != &o) reserve(o.m_size);
+    return *this;
+  }
+  void reserve(size_t n) {
+    if (n <= m_size) return;
+    m_data.reset(new T[n]);
+    m_size = n;
+  }
+  T* data() { return m_data.get(); }
+
+ private:
+  std::unique_ptr<T[]> m_data;
+  size_t m_size = 0;
+};
+
+class PairLists {
+ public:
+  /// From the bond partners and neighbour lists of the last build, and the
+  /// force part of each owned particle (halo[i] = 1: reads a ghost). A pair
+  /// is evaluated by its end of lowest (part, local index), ghosts last: a
+  /// pair lies in the part of its evaluating end, and an Interior
+  /// particle's pairs are all in the Interior part.
+  void build(const ParticleView& v, const int32_t* halo);
+
+  /// Pairs of part 0 (Interior) then part 1 (Halo): [begin(0), begin(1)),
+  /// [begin(1), begin(2)).
+  int bondBegin(int part) const { return m_bond_begin[part]; }
+  int contactBegin(int part) const { return m_contact_begin[part]; }
+
+  /// Starts a step (before the first pair pass).
+  void beginStep() { m_record_count = 0; }
+  PairView view();
+
+  /// Whether the lists were built for this many owned and total particles.
+  bool builtFor(int n_owned, int n_total) const {
+    return m_built && m_owned == n_owned && m_total == n_total;
+  }
+  void invalidate() { m_built = false; }
+
+  /// Bytes per owned particle of this scratch in a bonded sheet (for the
+  /// memory estimate): bond-slot records, neighbour ends, pair lists and
+  /// contact records for every listed pair touching.
+  static double bytesPerParticle();
+
+ private:
+  bool m_built = false;
+  int m_owned = 0, m_total = 0;
+  std::vector<BondPair> m_bond_pairs;
+  std::vector<ContactPair> m_contact_pairs;
+  std::vector<BondEnd> m_bond_end;
+  std::vector<int8_t> m_bond_fail;
+  std::vector<int32_t> m_nbr_end;
+  std::vector<int32_t> m_contact_rec;
+  // Only the records of touching pairs are written: the pages of the
+  // unused rest are never touched.
+  ScratchArray<ContactRecord> m_records;
+  int32_t m_record_count = 0;
+  int m_bond_begin[3] = {0, 0, 0}, m_contact_begin[3] = {0, 0, 0};
+};
+
+}  // namespace icedem
