@@ -17,7 +17,12 @@ endif()
 # No -march=native: binaries built here run on the GPU machine too, and one
 # instruction set keeps the floating-point results the same everywhere.
 # No FMA contraction on the host: results equal across builds and ranks.
-set(ICEDEM_HOST_FP_FLAGS -ffp-contract=off)
+# -fno-math-errno: sqrt is one instruction with no errno fallback, and an
+# unused one is dropped; -fno-trapping-math: floating-point operations may be
+# computed ahead of a branch (no program here traps on them). Neither changes
+# a result (errno is never read; IEEE operations round the same wherever
+# they run); -ffast-math's value-changing parts stay off.
+set(ICEDEM_HOST_FP_FLAGS -ffp-contract=off -fno-math-errno -fno-trapping-math)
 
 find_package(MPI REQUIRED COMPONENTS CXX)
 set(HDF5_PREFER_PARALLEL ON)
