@@ -3,6 +3,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -634,7 +635,12 @@ int commandBench(const CommandOptions& o, const Communicator& comm) {
   comm.barrier();
   const StepTimers before = sim.timers();
   const double t0 = Communicator::wtime();
+  const std::clock_t c0 = std::clock();
   for (long k = 0; k < o.bench_steps; ++k) sim.step();
+  // Rank 0's processor time (all its threads): on a shared machine the
+  // rate per processor second is less disturbed by the other jobs than the
+  // wall rate.
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   comm.barrier();
   const double wall = Communicator::wtime() - t0;
   const StepTimers& after = sim.timers();
@@ -648,6 +654,9 @@ int commandBench(const CommandOptions& o, const Communicator& comm) {
                 after.rebuild - before.rebuild,
                 static_cast<long long>(after.rebuilds - before.rebuilds));
     std::printf("load imbalance (busiest rank / mean): %.3f\n", sim.imbalance());
+    std::printf("rank 0 processor time %.3f s: %.4g particle-steps per processor second\n", cpu,
+                static_cast<double>(sim.lattice().count()) * static_cast<double>(o.bench_steps) /
+                    (cpu * comm.size()));
     std::printf("particle-steps/s: %.4g\n", ps);
   }
   return 0;
