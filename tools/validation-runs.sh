@@ -19,6 +19,14 @@
 #   NAME_more     continues NAME from its checkpoint on the same machine (run
 #                 first, before the new runs of the list)
 #   bohai_hybrid, bohai_mc  the full Bohai sheet to VALIDATION_BOHAI_END s
+#   wt@V@END@L    wind turbine at V m/s to END s on an L m sheet (L >= V END
+#                 + 2 Dp, inputs/wind_turbine.toml), named wt_V; checkpoints
+#                 every 4 wall minutes, so wt_V_more continues it
+#   bohai@MODEL@END@L  the Bohai case (MODEL hybrid or mc, paper width 10 m)
+#                 on an L m sheet to END s (L >= V END + 2 Dp), named
+#                 bohai_MODEL_L
+# Streams: "a,b|c,d" runs the lists a,b and c,d side by side on the one GPU
+# (processes time-share it; the host-side waits of one fill the other's).
 # VALIDATION_LIMIT (seconds, default 560) bounds the whole batch; each run
 # gets what is left.
 set -uo pipefail
@@ -51,10 +59,12 @@ strip=(--set ice.width=3.0 --set ice.length=2.6 --set pile.gap=0.002 --set ice.r
 # past BUDGET seconds sends SIGUSR1 to icedem itself (checkpoint, exit 3),
 # gives it a minute, and returns its exit code.
 finish() {
-  local pid="$1" budget="$2" sub="$3" waited=0
+  local pid="$1" budget="$2" sub="$3" waited=0  # $4: the run's name
   while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt "$budget" ]; do sleep 2; waited=$((waited + 2)); done
   if kill -0 "$pid" 2>/dev/null; then
-    pkill -USR1 -f "^([^ ]*/)?icedem $sub" || true
+    # icedem itself, found by its own folder (a signal to mpirun does not
+    # reach it on the lent machine; other streams' runs must not get it).
+    pkill -USR1 -f "^([^ ]*/)?icedem $sub .*$work/$4( |\$)" || true
     for _ in $(seq 1 60); do kill -0 "$pid" 2>/dev/null || break; sleep 1; done
   fi
   wait "$pid"
@@ -70,7 +80,7 @@ one() {
   echo "=== $name: $icedem run $case_file $* (limit ${budget} s)" | tee -a "$log"
   mpirun -np 1 "$icedem" run "$case_file" --out "$work/$name" --overwrite \
     --set run.backend="$backend" "$@" > "$work/$name.log" 2>&1 &
-  finish "$!" "$budget" run; local rc=$?
+  finish "$!" "$budget" run "$name"; local rc=$?
   cp "$work/$name/history.h5" "$OUT/$name.h5" 2>/dev/null || true
   echo "$name: exit $rc, wall $(( $(date +%s) - t0 )) s; $(grep -E '^t = ' "$work/$name.log" | tail -n 1)" | tee -a "$log"
   grep -E "error|warning|wall time" "$work/$name.log" | tail -n 3 | tee -a "$log"
@@ -82,29 +92,42 @@ more() {  # continue NAME from its checkpoint
   local budget; budget=$(left)
   echo "=== ${name}_more: restart $work/$name (limit ${budget} s)" | tee -a "$log"
   mpirun -np 1 "$icedem" restart "$work/$name" > "$work/${name}_more.log" 2>&1 &
-  finish "$!" "$budget" restart; local rc=$?
+  finish "$!" "$budget" restart "$name"; local rc=$?
   cp "$work/$name/history.h5" "$OUT/$name.h5" 2>/dev/null || true
   echo "${name}_more: exit $rc, wall $(( $(date +%s) - t0 )) s; $(grep -E '^t = ' "$work/${name}_more.log" | tail -n 1)" | tee -a "$log"
 }
 
-runs=",${VALIDATION_RUNS:-strip_hybrid,strip_mc},"
-want() { [[ "$runs" == *",$1,"* ]]; }
-# NAME_more in VALIDATION_RUNS continues NAME from its checkpoint (an earlier
-# call on the same warm machine), in the order given.
-for r in ${VALIDATION_RUNS//,/ }; do
-  [[ "$r" == *_more ]] && more "${r%_more}"
-done
-want strip_hybrid && one strip_hybrid inputs/bohai_hybrid.toml "${strip[@]}" --end-time 1.6
-want strip_mc && one strip_mc inputs/bohai_mohr_coulomb.toml "${strip[@]}" --end-time 1.6
-want wt_020 && one wt_020 inputs/wind_turbine.toml --set ice.speed=0.2 --set ice.length=15 \
-  --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time 20
-want wt_004 && one wt_004 inputs/wind_turbine.toml --set ice.speed=0.04 --set ice.length=13 \
-  --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time 40
-bend="${VALIDATION_BOHAI_END:-1.0}"
-want bohai_hybrid && one bohai_hybrid inputs/bohai_hybrid.toml --set pile.gap=0.002 \
-  --set ice.ramp_time=0.05 --set output.history_interval=0.001 --set output.snapshot_interval=0 \
-  --set output.checkpoint_minutes=0 --end-time "$bend"
-want bohai_mc && one bohai_mc inputs/bohai_mohr_coulomb.toml --set pile.gap=0.002 \
-  --set ice.ramp_time=0.05 --set output.history_interval=0.001 --set output.snapshot_interval=0 \
-  --set output.checkpoint_minutes=0 --end-time "$bend"
+# stream LIST: the runs of one comma-separated list, in order.
+stream() {
+  local r
+  for r in ${1//,/ }; do
+    case "$r" in
+      *_more) more "${r%_more}" ;;
+      strip_hybrid) one strip_hybrid inputs/bohai_hybrid.toml "${strip[@]}" --end-time 1.6 ;;
+      strip_mc) one strip_mc inputs/bohai_mohr_coulomb.toml "${strip[@]}" --end-time 1.6 ;;
+      wt_020) one wt_020 inputs/wind_turbine.toml --set ice.speed=0.2 --set ice.length=15 \
+        --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time 20 ;;
+      wt_004) one wt_004 inputs/wind_turbine.toml --set ice.speed=0.04 --set ice.length=13 \
+        --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time 40 ;;
+      wt@*)
+        IFS=@ read -r _ v e l <<< "$r"
+        one "wt_${v/./}" inputs/wind_turbine.toml --set ice.speed="$v" --set ice.length="$l" \
+          --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time "$e" ;;
+      bohai@*)
+        IFS=@ read -r _ m e l <<< "$r"
+        local f=inputs/bohai_hybrid.toml; [ "$m" = mc ] && f=inputs/bohai_mohr_coulomb.toml
+        one "bohai_${m}_${l/./}" "$f" --set ice.length="$l" --set output.history_interval=0.001 \
+          --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time "$e" ;;
+      bohai_hybrid|bohai_mc)
+        local f=inputs/bohai_hybrid.toml; [ "$r" = bohai_mc ] && f=inputs/bohai_mohr_coulomb.toml
+        one "$r" "$f" --set pile.gap=0.002 --set ice.ramp_time=0.05 \
+          --set output.history_interval=0.001 --set output.snapshot_interval=0 \
+          --set output.checkpoint_minutes=0 --end-time "${VALIDATION_BOHAI_END:-1.0}" ;;
+      *) echo "unknown run '$r' (see the header of $0)" | tee -a "$log" ;;
+    esac
+  done
+}
+IFS='|' read -r -a streams <<< "${VALIDATION_RUNS:-strip_hybrid,strip_mc}"
+for s in "${streams[@]}"; do stream "$s" & done
+wait
 echo "batch: $(( $(date +%s) - start )) s" | tee -a "$log"
