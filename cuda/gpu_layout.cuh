@@ -1,0 +1,96 @@
+#pragma once
+/// \file gpu_layout.cuh
+/// The device layout of a ParticleStore: every array with its device mirror
+/// (forEachArray), and the glue bodies that move rows between the host's
+/// particle-major and the device's slot-major slot arrays, or compact them
+/// (migration). No physics.
+#include <cuda_runtime.h>
+
+#include <cstdint>
+
+#include "icedem/particle_store.hpp"
+#include "icedem/particle_view.hpp"
+
+namespace icedem {
+namespace gpu {
+
+/// Every array of a ParticleStore with its device mirror in a ParticleView:
+/// f(host vector, device pointer, elements per particle, sized by owned?).
+/// The lists are particle_fields.hpp's plus the per-step work arrays, the
+/// same set ParticleStore::view() points at.
+template <class F>
+inline void forEachArray(ParticleStore& h, ParticleView& d, F&& f) {
+#define ICEDEM_TOTAL(name) f(h.name, d.name, 1, false);
+#define ICEDEM_BOND(name) f(h.name, d.name, kMaxBonds, true);
+#define ICEDEM_CONTACT(name) f(h.name, d.name, kMaxContacts, true);
+  ICEDEM_PARTICLE_REALS(ICEDEM_TOTAL)
+  ICEDEM_BOND_REALS(ICEDEM_BOND)
+  ICEDEM_CONTACT_REALS(ICEDEM_CONTACT)
+  ICEDEM_TOTAL(gid)
+  ICEDEM_TOTAL(flags)
+  ICEDEM_BOND(bond_partner)
+  ICEDEM_BOND(bond_status)
+  ICEDEM_BOND(bond_local)
+  ICEDEM_CONTACT(contact_partner)
+#undef ICEDEM_TOTAL
+#undef ICEDEM_BOND
+#undef ICEDEM_CONTACT
+  f(h.nbr, d.nbr, kMaxNeighbors, true);
+#define ICEDEM_OWNED(name) f(h.name, d.name, 1, true);
+  ICEDEM_OWNED(nbr_count)
+  ICEDEM_OWNED(pile_fx)
+  ICEDEM_OWNED(pile_fy)
+  ICEDEM_OWNED(pile_mz)
+  ICEDEM_OWNED(pile_touch)
+  ICEDEM_OWNED(failures)
+  ICEDEM_OWNED(overflow)
+  ICEDEM_OWNED(missing)
+  ICEDEM_OWNED(contact_force)
+  ICEDEM_OWNED(xr)
+  ICEDEM_OWNED(yr)
+  ICEDEM_OWNED(zr)
+  ICEDEM_OWNED(slack2)
+#undef ICEDEM_OWNED
+}
+
+/// Particle-major (i*per + k: host, records) to slot-major (k*stride + i:
+/// device), item q = i*per + k.
+template <class T>
+struct ToSlotMajorBody {
+  const T* in;
+  T* out;
+  int per, stride;
+  __device__ void operator()(int q) const {
+    const int i = q / per, k = q - i * per;
+    out[k * stride + i] = in[q];
+  }
+};
+
+/// Slot-major to particle-major, item q = i*per + k.
+template <class T>
+struct ToParticleMajorBody {
+  const T* in;
+  T* out;
+  int per, stride;
+  __device__ void operator()(int q) const {
+    const int i = q / per, k = q - i * per;
+    out[q] = in[k * stride + i];
+  }
+};
+
+/// out row k, position m = in row k, position keep[m] (slot-major rows of
+/// `stride`), item q = k*n_keep + m: the stable compaction of migration.
+template <class T>
+struct GatherKeptBody {
+  const T* in;
+  T* out;
+  const int32_t* keep;
+  int n_keep, stride;
+  __device__ void operator()(int q) const {
+    const int k = q / n_keep, m = q - k * n_keep;
+    out[k * stride + m] = in[k * stride + keep[m]];
+  }
+};
+
+}  // namespace gpu
+}  // namespace icedem
