@@ -91,41 +91,13 @@ using gpu::PinnedArray;
 
 /// Every array of a ParticleStore with its device mirror in a ParticleView:
 /// f(host vector, device pointer, elements per particle, sized by owned?).
-/// The lists are particle_fields.hpp's plus the per-step work arrays, the
-/// same set ParticleStore::view() points at.
+/// The lists are particle_fields.hpp's, the same set ParticleStore::view()
+/// points at.
 template <class F>
 void forEachArray(ParticleStore& h, ParticleView& d, F&& f) {
-#define ICEDEM_TOTAL(name) f(h.name, d.name, 1, false);
-#define ICEDEM_BOND(name) f(h.name, d.name, kMaxBonds, true);
-#define ICEDEM_CONTACT(name) f(h.name, d.name, kMaxContacts, true);
-  ICEDEM_PARTICLE_REALS(ICEDEM_TOTAL)
-  ICEDEM_BOND_REALS(ICEDEM_BOND)
-  ICEDEM_CONTACT_REALS(ICEDEM_CONTACT)
-  ICEDEM_TOTAL(gid)
-  ICEDEM_TOTAL(flags)
-  ICEDEM_BOND(bond_partner)
-  ICEDEM_BOND(bond_status)
-  ICEDEM_BOND(bond_local)
-  ICEDEM_CONTACT(contact_partner)
-#undef ICEDEM_TOTAL
-#undef ICEDEM_BOND
-#undef ICEDEM_CONTACT
-  f(h.nbr, d.nbr, kMaxNeighbors, true);
-#define ICEDEM_OWNED(name) f(h.name, d.name, 1, true);
-  ICEDEM_OWNED(nbr_count)
-  ICEDEM_OWNED(pile_fx)
-  ICEDEM_OWNED(pile_fy)
-  ICEDEM_OWNED(pile_mz)
-  ICEDEM_OWNED(pile_touch)
-  ICEDEM_OWNED(failures)
-  ICEDEM_OWNED(overflow)
-  ICEDEM_OWNED(missing)
-  ICEDEM_OWNED(contact_force)
-  ICEDEM_OWNED(xr)
-  ICEDEM_OWNED(yr)
-  ICEDEM_OWNED(zr)
-  ICEDEM_OWNED(slack2)
-#undef ICEDEM_OWNED
+#define ICEDEM_ARRAY(name, T, empty, slots, rows) f(h.name, d.name, (slots), (rows) == kRowsOwned);
+  ICEDEM_ALL_ARRAYS
+#undef ICEDEM_ARRAY
 }
 
 // --- Glue bodies (no physics) -------------------------------------------

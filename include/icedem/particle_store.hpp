@@ -21,21 +21,10 @@ class ParticleStore {
 
   ParticleView view();
 
-#define ICEDEM_DECLARE(name) std::vector<double> name;
-  ICEDEM_PARTICLE_REALS(ICEDEM_DECLARE)
-  ICEDEM_BOND_REALS(ICEDEM_DECLARE)
-  ICEDEM_CONTACT_REALS(ICEDEM_DECLARE)
-#undef ICEDEM_DECLARE
-  std::vector<int64_t> gid;
-  std::vector<int32_t> flags;
-  std::vector<int64_t> bond_partner;
-  std::vector<int32_t> bond_status;
-  std::vector<int32_t> bond_local;
-  std::vector<int64_t> contact_partner;
-  std::vector<int32_t> nbr, nbr_count;
-  std::vector<double> pile_fx, pile_fy, pile_mz, contact_force;
-  std::vector<int32_t> pile_touch, failures, overflow, missing;
-  std::vector<double> xr, yr, zr, slack2;
+/// Every array of particle_fields.hpp.
+#define ICEDEM_ARRAY(name, T, empty, slots, rows) std::vector<T> name;
+  ICEDEM_ALL_ARRAYS
+#undef ICEDEM_ARRAY
 
  private:
   int m_n_owned = 0;
@@ -43,13 +32,14 @@ class ParticleStore {
 };
 
 /// Words (8 bytes) in the migration record of one particle: every state field.
-constexpr int kParticleRecordWords =
-#define ICEDEM_COUNT(name) +1
-    ICEDEM_PARTICLE_REALS(ICEDEM_COUNT) + 2 /* gid, flags */ +
-    kMaxBonds * (2 /* partner, status */ ICEDEM_BOND_REALS(ICEDEM_COUNT)) +
-    kMaxContacts * (1 /* partner */ ICEDEM_CONTACT_REALS(ICEDEM_COUNT));
+constexpr int kParticleRecordWords = 0
+#define ICEDEM_ARRAY(name, T, empty, slots, rows) +(slots)
+    ICEDEM_STATE_ARRAYS;
+#undef ICEDEM_ARRAY
 /// Words in the ghost record: the fields a pair evaluation reads, gid, flags.
-constexpr int kGhostRecordWords = ICEDEM_GHOST_REALS(ICEDEM_COUNT) + 2;
+constexpr int kGhostRecordWords =
+#define ICEDEM_COUNT(name) +1
+    ICEDEM_GHOST_REALS(ICEDEM_COUNT) + 2;
 #undef ICEDEM_COUNT
 
 }  // namespace icedem

@@ -143,30 +143,14 @@ int64_t ParticleSystem::buildNeighbors(const NeighborBuild& nb) {
 
 namespace {
 
-/// Moves every state field of particle `from` to index `to` (to < from).
+/// Moves every array of particle `from` to index `to` (to < from; both
+/// owned), the work arrays too, as the GPU's compaction does.
 void copyParticle(ParticleStore& s, int from, int to) {
   const size_t f = static_cast<size_t>(from), t = static_cast<size_t>(to);
-#define ICEDEM_COPY(name) s.name[t] = s.name[f];
-  ICEDEM_PARTICLE_REALS(ICEDEM_COPY)
-#undef ICEDEM_COPY
-  s.gid[t] = s.gid[f];
-  s.flags[t] = s.flags[f];
-  for (size_t k = 0; k < kMaxBonds; ++k) {
-    const size_t a = f * kMaxBonds + k, b = t * kMaxBonds + k;
-#define ICEDEM_COPY(name) s.name[b] = s.name[a];
-    ICEDEM_BOND_REALS(ICEDEM_COPY)
-#undef ICEDEM_COPY
-    s.bond_partner[b] = s.bond_partner[a];
-    s.bond_status[b] = s.bond_status[a];
-  }
-  for (size_t k = 0; k < kMaxContacts; ++k) {
-    const size_t a = f * kMaxContacts + k, b = t * kMaxContacts + k;
-#define ICEDEM_COPY(name) s.name[b] = s.name[a];
-    ICEDEM_CONTACT_REALS(ICEDEM_COPY)
-#undef ICEDEM_COPY
-    s.contact_partner[b] = s.contact_partner[a];
-  }
-  s.nbr_count[t] = s.nbr_count[f];
+#define ICEDEM_ARRAY(name, T, empty, slots, rows) \
+  for (size_t k = 0; k < (slots); ++k) s.name[t * (slots) + k] = s.name[f * (slots) + k];
+  ICEDEM_ALL_ARRAYS
+#undef ICEDEM_ARRAY
 }
 
 }  // namespace

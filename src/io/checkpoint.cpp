@@ -35,20 +35,10 @@ hid_t memType(const std::vector<int32_t>&) { return H5T_NATIVE_INT32; }
 /// ParticleStore members'.
 template <class Store, class F>
 void forEachStateField(Store& s, F&& f) {
-#define ICEDEM_FIELD(name) f(#name, s.name, hsize_t{0});
-  ICEDEM_PARTICLE_REALS(ICEDEM_FIELD)
-#undef ICEDEM_FIELD
-  f("gid", s.gid, hsize_t{0});
-  f("flags", s.flags, hsize_t{0});
-#define ICEDEM_FIELD(name) f(#name, s.name, hsize_t{kMaxBonds});
-  ICEDEM_BOND_REALS(ICEDEM_FIELD)
-#undef ICEDEM_FIELD
-  f("bond_partner", s.bond_partner, hsize_t{kMaxBonds});
-  f("bond_status", s.bond_status, hsize_t{kMaxBonds});
-#define ICEDEM_FIELD(name) f(#name, s.name, hsize_t{kMaxContacts});
-  ICEDEM_CONTACT_REALS(ICEDEM_FIELD)
-#undef ICEDEM_FIELD
-  f("contact_partner", s.contact_partner, hsize_t{kMaxContacts});
+#define ICEDEM_ARRAY(name, T, empty, slots, rows) \
+  f(#name, s.name, hsize_t{(slots) == 1 ? 0u : static_cast<unsigned>(slots)});
+  ICEDEM_STATE_ARRAYS
+#undef ICEDEM_ARRAY
 }
 
 const char* kParticlesGroup = "particles";

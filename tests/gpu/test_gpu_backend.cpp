@@ -206,21 +206,9 @@ TEST(GpuBackend, WholeStateRoundTripIsExact) {
     ++mismatched;                                                                               \
     ADD_FAILURE() << #name " differs after a device round trip";                                \
   }
-  ICEDEM_PARTICLE_REALS(ICEDEM_SAME)
-  ICEDEM_BOND_REALS(ICEDEM_SAME)
-  ICEDEM_CONTACT_REALS(ICEDEM_SAME)
-  ICEDEM_SAME(gid)
-  ICEDEM_SAME(flags)
-  ICEDEM_SAME(bond_partner)
-  ICEDEM_SAME(bond_status)
-  ICEDEM_SAME(bond_local)
-  ICEDEM_SAME(contact_partner)
-  ICEDEM_SAME(nbr)
-  ICEDEM_SAME(nbr_count)
-  ICEDEM_SAME(pile_fx)
-  ICEDEM_SAME(pile_touch)
-  ICEDEM_SAME(contact_force)
-  ICEDEM_SAME(xr)
+#define ICEDEM_ARRAY(name, T, empty, slots, rows) ICEDEM_SAME(name)
+  ICEDEM_ALL_ARRAYS
+#undef ICEDEM_ARRAY
 #undef ICEDEM_SAME
   EXPECT_EQ(mismatched, 0);
   if (isRoot())

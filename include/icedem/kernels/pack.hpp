@@ -22,7 +22,18 @@ ICEDEM_HD ICEDEM_INLINE int64_t intFromWord(double d) {
   return v;
 }
 
-/// Writes the full state of particle src_index[k] to record k.
+/// A state value as a record word and back (integers bit-cast, exact).
+ICEDEM_HD ICEDEM_INLINE double toWord(double v) { return v; }
+ICEDEM_HD ICEDEM_INLINE double toWord(int64_t v) { return wordFromInt(v); }
+ICEDEM_HD ICEDEM_INLINE double toWord(int32_t v) { return wordFromInt(v); }
+ICEDEM_HD ICEDEM_INLINE void fromWord(double w, double& v) { v = w; }
+ICEDEM_HD ICEDEM_INLINE void fromWord(double w, int64_t& v) { v = intFromWord(w); }
+ICEDEM_HD ICEDEM_INLINE void fromWord(double w, int32_t& v) {
+  v = static_cast<int32_t>(intFromWord(w));
+}
+
+/// Writes the full state of particle src_index[k] to record k: the state
+/// arrays of particle_fields.hpp in their order, each with its slots.
 struct PackParticles {
   ParticleView p;
   const int32_t* src_index;
@@ -30,24 +41,10 @@ struct PackParticles {
   ICEDEM_HD void operator()(int k) const {
     const int i = src_index[k];
     double* w = out + static_cast<int64_t>(k) * kParticleRecordWords;
-#define ICEDEM_PUT(name) *w++ = p.name[i];
-    ICEDEM_PARTICLE_REALS(ICEDEM_PUT)
-    *w++ = wordFromInt(p.gid[i]);
-    *w++ = wordFromInt(p.flags[i]);
-    for (int s = 0; s < kMaxBonds; ++s) {
-      const int j = bondSlot(p, i, s);
-      *w++ = wordFromInt(p.bond_partner[j]);
-      *w++ = wordFromInt(p.bond_status[j]);
-#define ICEDEM_PUT_SLOT(name) *w++ = p.name[j];
-      ICEDEM_BOND_REALS(ICEDEM_PUT_SLOT)
-    }
-    for (int c = 0; c < kMaxContacts; ++c) {
-      const int j = contactSlot(p, i, c);
-      *w++ = wordFromInt(p.contact_partner[j]);
-      ICEDEM_CONTACT_REALS(ICEDEM_PUT_SLOT)
-    }
-#undef ICEDEM_PUT_SLOT
-#undef ICEDEM_PUT
+#define ICEDEM_ARRAY(name, T, empty, slots, rows) \
+  for (int s = 0; s < (slots); ++s) *w++ = toWord(p.name[fieldIndex<(slots)>(p, i, s)]);
+    ICEDEM_STATE_ARRAYS
+#undef ICEDEM_ARRAY
   }
 };
 
@@ -59,24 +56,10 @@ struct UnpackParticles {
   ICEDEM_HD void operator()(int k) const {
     const int i = dst_first + k;
     const double* w = in + static_cast<int64_t>(k) * kParticleRecordWords;
-#define ICEDEM_GET(name) p.name[i] = *w++;
-    ICEDEM_PARTICLE_REALS(ICEDEM_GET)
-    p.gid[i] = intFromWord(*w++);
-    p.flags[i] = static_cast<int32_t>(intFromWord(*w++));
-    for (int s = 0; s < kMaxBonds; ++s) {
-      const int j = bondSlot(p, i, s);
-      p.bond_partner[j] = intFromWord(*w++);
-      p.bond_status[j] = static_cast<int32_t>(intFromWord(*w++));
-#define ICEDEM_GET_SLOT(name) p.name[j] = *w++;
-      ICEDEM_BOND_REALS(ICEDEM_GET_SLOT)
-    }
-    for (int c = 0; c < kMaxContacts; ++c) {
-      const int j = contactSlot(p, i, c);
-      p.contact_partner[j] = intFromWord(*w++);
-      ICEDEM_CONTACT_REALS(ICEDEM_GET_SLOT)
-    }
-#undef ICEDEM_GET_SLOT
-#undef ICEDEM_GET
+#define ICEDEM_ARRAY(name, T, empty, slots, rows) \
+  for (int s = 0; s < (slots); ++s) fromWord(*w++, p.name[fieldIndex<(slots)>(p, i, s)]);
+    ICEDEM_STATE_ARRAYS
+#undef ICEDEM_ARRAY
   }
 };
 
