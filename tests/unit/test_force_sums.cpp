@@ -625,26 +625,14 @@ bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
-/// Every state field and per-step output of the two stores, as bytes.
+/// Every array of the two stores (state, per-step outputs, work arrays:
+/// the one list of particle_fields.hpp), as bytes.
 std::vector<std::string> differingFields(const ParticleStore& a, const ParticleStore& b) {
   std::vector<std::string> out;
-#define ICEDEM_CMP(name) \
+#define ICEDEM_ARRAY(name, T, empty, slots, rows) \
   if (!sameBytes(a.name, b.name)) out.push_back(#name);
-  ICEDEM_PARTICLE_REALS(ICEDEM_CMP)
-  ICEDEM_BOND_REALS(ICEDEM_CMP)
-  ICEDEM_CONTACT_REALS(ICEDEM_CMP)
-  ICEDEM_CMP(bond_partner)
-  ICEDEM_CMP(bond_status)
-  ICEDEM_CMP(contact_partner)
-  ICEDEM_CMP(pile_fx)
-  ICEDEM_CMP(pile_fy)
-  ICEDEM_CMP(pile_mz)
-  ICEDEM_CMP(contact_force)
-  ICEDEM_CMP(pile_touch)
-  ICEDEM_CMP(failures)
-  ICEDEM_CMP(overflow)
-  ICEDEM_CMP(missing)
-#undef ICEDEM_CMP
+  ICEDEM_ALL_ARRAYS
+#undef ICEDEM_ARRAY
   return out;
 }
 
