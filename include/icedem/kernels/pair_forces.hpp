@@ -161,12 +161,9 @@ struct ContactPairPass {
     if (c.two_sided) ds1 = contactHistory(p, c.e1, g0, slot1);
     const bool diverged = !sameBits(ds0, ds1);
     const int32_t need = diverged ? 2 : 1;
-    int32_t rec;
-#pragma omp atomic capture
-    {
-      rec = *q.record_count;
-      *q.record_count += need;
-    }
+    // One atomic add (OpenMP threads share the counter; relaxed order: the
+    // records are read after the pass's implicit barrier).
+    const int32_t rec = __atomic_fetch_add(q.record_count, need, __ATOMIC_RELAXED);
     // Records are handed out in no fixed order under OpenMP; they are only
     // storage, found through contact_rec: the sums do not depend on it.
     ContactRecord& o = q.records[rec];
