@@ -75,6 +75,10 @@ struct ParticleSystemGPU::Device {
   gpu::DeviceArray<double> records;       ///< migration records on the device
   gpu::PinnedArray<int32_t> move_idx_pinned;
   gpu::PinnedArray<double> records_pinned, x_pinned;
+  gpu::DeviceArray<int64_t> feed_list[3];  ///< a feed event's lists (FeedEditLists)
+  gpu::PinnedArray<int64_t> feed_pinned[3];
+  gpu::DeviceArray<int32_t> feed_marks;  ///< ClearMark per owned particle
+  gpu::PinnedArray<int32_t> feed_marks_pinned;
   std::vector<double> x_host;           ///< ownedX()
   std::vector<int32_t> nbr_count_host;  ///< neighborCounts(), from the last build
 

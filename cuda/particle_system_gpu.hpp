@@ -44,6 +44,9 @@ class ParticleSystemGPU : public ParticleSystem {
   void packParticles(const std::vector<int32_t>& idx, std::vector<double>& out) override;
   void replaceOwned(const std::vector<int32_t>& keep, const std::vector<double>& arrivals) override;
   void resizeGhosts(int n_ghosts) override;
+  void clearMarks(const ClearRule& r, std::vector<int32_t>& marks) override;
+  void applyFeedEdit(const FeedEditLists& e) override;
+  void growGidSpace(int64_t n) override;
 
   void kickDrift(const StepParams& s, double speed_mid) override;
   using ParticleSystem::computeForces;

@@ -178,9 +178,10 @@ void checkInputLimits(const Config& c, const ModelParameters& m) {
 
 std::vector<std::string> inputWarnings(const Config& c, const ModelParameters& m) {
   std::vector<std::string> out;
-  // physics.md §7: the sheet must outlast the run, L >= V t_end + 2 Dp.
+  // physics.md §7: the sheet must outlast the run, L >= V t_end + 2 Dp
+  // (a fed sheet does by construction, physics.md §10).
   const double need = c.ice.speed * c.time.end_time + 2.0 * c.pile.diameter;
-  if (c.ice.length < need) {
+  if (!c.ice.feed && c.ice.length < need) {
     std::ostringstream os;
     os << "warning: ice.length = " << c.ice.length << " m is shorter than V t_end + 2 Dp = " << need
        << " m: the sheet's x- boundary rows reach the pile before the end of the run";

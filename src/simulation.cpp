@@ -69,6 +69,7 @@ Simulation::Simulation(const Config& c, const Communicator& comm, RunOptions opt
   const double axis_x = m_lattice.xMax() + m_model.radius + gap + m_model.pile_radius;
   const double axis_y = c.pile.y >= 0.0 ? c.pile.y : m_lattice.yCentre();
   m_pile = Pile(m_model, axis_x, axis_y);
+  if (c.ice.feed) m_feed = std::make_unique<IceFeed>(m_config, m_model, m_lattice, axis_x, axis_y);
   m_sample_every = std::max<int64_t>(1, std::llround(c.output.history_interval / m_model.dt));
 }
 
@@ -114,6 +115,15 @@ void Simulation::restoreState(int64_t step, int64_t failures_total, int64_t fail
   m_pile.unpack(pile_state);
   if (static_cast<int>(cuts.size()) == m_comm.size() + 1) m_decomp->setCuts(cuts);
   m_restored = true;
+}
+
+void Simulation::restoreFeed(const FeedState& f) {
+  if (!m_feed)
+    throw std::runtime_error(
+        "the checkpoint was written by a run with ice.feed = true; this case has ice.feed = "
+        "false: set ice.feed = true to continue it");
+  m_feed->restore(f);
+  m_system->growGidSpace(m_feed->gidCount());
 }
 
 void Simulation::setup() {
@@ -182,6 +192,9 @@ void Simulation::rebuild(bool rebalance) {
     m_decomp->rebalance(m_comm, m_system->ownedX(), cost.data(), n);
     m_last_rebalance = m_step;
   }
+  // Endless ice (physics.md §10): the due column and the clearing, then the
+  // migration places the new elements like any other.
+  if (m_feed && m_feed->due()) m_feed->feed(*m_system, *m_decomp, m_comm, iceSpeed(time()));
   migrate();
   exchangeGhosts();
   const int64_t over = m_system->buildNeighbors(neighborBuild());
@@ -370,6 +383,10 @@ void Simulation::step() {
   const double t_old = time();
   m_system->kickDrift(sp, iceSpeed(t_old + 0.5 * m_model.dt));
   ++m_step;
+  if (m_feed) {
+    m_feed->advance(m_model.dt * iceSpeed(t_old + 0.5 * m_model.dt));
+    if (m_feed->due()) m_force_rebuild = true;
+  }
   const double t1 = Communicator::wtime();
   const double max_d2 = m_comm.maxAll(m_system->maxDisplacementSq());
   const double half_skin = 0.5 * m_model.skin;
@@ -486,6 +503,12 @@ HistorySample Simulation::sample() const {
   s.bond_failures_shear_total = m_failures_shear_total;
   s.bond_failures_instant_total = m_failures_instant_total;
   s.pile_contacts = m_touching;
+  s.particles = particleCount();
+  if (m_feed) {
+    s.particles_fed_total = m_feed->state().fed;
+    s.particles_removed_total = m_feed->state().removed;
+    s.removed_mass_total = static_cast<double>(m_feed->state().removed) * m_model.mass;
+  }
   return s;
 }
 
@@ -504,7 +527,7 @@ void Simulation::progressLine(double wall_start, int64_t step_start) {
   std::printf(
       "t = %.4f / %.4f s (%5.1f%%) | %.0f steps/s | %.3g particle-steps/s | ETA %s | bonds "
       "broken %lld | Fx %.4g kN | contacts %lld | imbalance %.3f\n",
-      time(), t_end, 100.0 * time() / t_end, sps, sps * static_cast<double>(m_lattice.count()),
+      time(), t_end, 100.0 * time() / t_end, sps, sps * static_cast<double>(particleCount()),
       formatDuration(eta).c_str(), static_cast<long long>(m_failures_total),
       m_pile.load().fx / 1000.0, static_cast<long long>(m_touching), m_imbalance);
   std::fflush(stdout);

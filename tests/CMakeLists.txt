@@ -136,6 +136,20 @@ set_tests_properties(mpi_restart_1to1 mpi_restart_1to2 mpi_restart_2to1 mpi_rest
                      mpi_checkpoint_sigkill mpi_restart_sigterm_np1 mpi_restart_sigusr1_np2
                      mpi_checkpoint_refusals_np1 mpi_checkpoint_refusals_np2 mpi_snapshot_np1
                      mpi_snapshot_np2 PROPERTIES TIMEOUT 300)
+# Endless ice (ice.feed, docs/physics.md section 10): tests/mpi/feed_runs.py on
+# tests/cases/feed_strip.toml.
+set(ICEDEM_FEED_DRIVER ${ICEDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/feed_runs.py
+    --icedem $<TARGET_FILE:icedem> --case ${CMAKE_CURRENT_SOURCE_DIR}/cases/feed_strip.toml
+    --work ${CMAKE_CURRENT_BINARY_DIR}/feed_runs
+    --mpiexec=${MPIEXEC_EXECUTABLE} --np-flag=${MPIEXEC_NUMPROC_FLAG})
+add_test(NAME mpi_feed_history_equality COMMAND ${ICEDEM_FEED_DRIVER} ranks)
+add_test(NAME mpi_feed_restart_1to3 COMMAND ${ICEDEM_FEED_DRIVER} restart 1 3)
+add_test(NAME feed_bounded COMMAND ${ICEDEM_FEED_DRIVER} bounded)
+add_test(NAME feed_vs_plain COMMAND ${ICEDEM_FEED_DRIVER} plain)
+set_tests_properties(mpi_feed_history_equality mpi_feed_restart_1to3
+                     PROPERTIES LABELS "mpi;regression" PROCESSORS 2 TIMEOUT 600)
+set_tests_properties(feed_bounded feed_vs_plain PROPERTIES LABELS regression PROCESSORS 1
+                     TIMEOUT 600)
 # --- end of issue 4 block ------------------------------------------------------
 
 # --- Fault injection (issue 19): label faults --------------------------------

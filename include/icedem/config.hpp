@@ -53,6 +53,12 @@ struct IceConfig {
   int boundary_rows = 3;                ///< ice.boundary_rows on x-, y+, y-
   int layers = 0;                       ///< ice.layers; 0: the count nearest H / (D sqrt(2/3))
   double compressive_strength = 2.3e6;  ///< ice.compressive_strength [Pa] (reported, ISO 19906)
+  // Endless ice (physics.md §10).
+  bool feed = false;               ///< ice.feed: fed at x- and cleared downstream
+  double clear_downstream = -1.0;  ///< ice.clear_downstream [m] past the pile axis; < 0: 2 Dp
+  int clear_fragment_size = 10;    ///< ice.clear_fragment_size: smaller fragments are cleared
+  double clear_fragment_distance =
+      -1.0;  ///< ice.clear_fragment_distance [m] from the axis; < 0: Dp
 };
 
 struct BondConfig {

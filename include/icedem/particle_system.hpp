@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "icedem/kernels/feed.hpp"
 #include "icedem/kernels/neighbors.hpp"
 #include "icedem/kernels/step_params.hpp"
 #include "icedem/particle_store.hpp"
@@ -28,6 +29,14 @@ struct StepCounts {
 struct PileContribution {
   int64_t gid;
   double fx, fy, mz;
+};
+
+/// The lists of one feed event's FeedEdit, on the host (the same on every rank).
+struct FeedEditLists {
+  std::vector<int64_t> removed;               ///< ascending
+  std::vector<int64_t> add_gid, add_partner;  ///< by add_gid, then partner
+  int64_t release_lo = 0, release_hi = 0;     ///< gids of the released row
+  int layers = 1, row_lo = 0, row_hi = 0;     ///< its interior rows
 };
 
 /// Which owned particles a force evaluation covers. The per-step ghost
@@ -104,6 +113,16 @@ class ParticleSystem {
   /// and travel with them): the fields a pair evaluation reads.
   virtual void packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out);
   virtual void unpackGhosts(int first, const std::vector<double>& in);
+
+  // --- Endless ice (physics.md §10): a feed event, at a rebuild before
+  // migration, wherever the state lives.
+
+  /// ClearMark of every owned particle, on the host.
+  virtual void clearMarks(const ClearRule& r, std::vector<int32_t>& marks);
+  /// FeedEdit over the owned particles.
+  virtual void applyFeedEdit(const FeedEditLists& e);
+  /// Makes room for gids [0, n) in the gid map (fed elements take new ids).
+  virtual void growGidSpace(int64_t n);
 
   // --- The per-step ghost refresh (counts fixed since the last rebuild), in
   // buffers the backend owns and MPI reads and writes directly: host memory,

@@ -17,6 +17,7 @@
 #include "icedem/comm/slab_decomposition.hpp"
 #include "icedem/config.hpp"
 #include "icedem/hcp_lattice.hpp"
+#include "icedem/ice_feed.hpp"
 #include "icedem/io/history_writer.hpp"
 #include "icedem/model_parameters.hpp"
 #include "icedem/particle_system.hpp"
@@ -72,6 +73,10 @@ class Simulation {
   /// Busiest rank's cost over the mean, measured at the last rebuild.
   double imbalance() const { return m_imbalance; }
   HistorySample sample() const;
+  /// Endless ice (ice.feed; null without it).
+  IceFeed* feed() { return m_feed.get(); }
+  /// Elements in the domain now (the lattice's count without feed).
+  int64_t particleCount() const { return m_feed ? m_feed->state().particles : m_lattice.count(); }
 
   /// Far-field ice speed V(t) with its linear ramp [m/s] (physics.md §7).
   double iceSpeed(double t) const;
@@ -90,6 +95,10 @@ class Simulation {
     m_failures_shear_total = shear_total;
     m_failures_instant_total = instant_total;
   }
+
+  /// For restart, after restoreState: the feed's state (ice.feed). Throws
+  /// std::runtime_error when the case has no feed.
+  void restoreFeed(const FeedState& f);
 
   /// Called after every step (checkpoints, snapshots, signals); return false to stop.
   using StepHook = std::function<bool(Simulation&)>;
@@ -140,6 +149,7 @@ class Simulation {
   std::unique_ptr<ParticleSystem> m_system;
   Pile m_pile;
   std::unique_ptr<HistoryWriter> m_history;
+  std::unique_ptr<IceFeed> m_feed;
   std::vector<StepHook> m_hooks;
 
   int64_t m_step = 0;

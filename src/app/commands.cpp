@@ -10,6 +10,7 @@
 
 #include "icedem/config.hpp"
 #include "icedem/hcp_lattice.hpp"
+#include "icedem/ice_feed.hpp"
 #include "icedem/input_limits.hpp"
 #include "icedem/io/checkpoint.hpp"
 #include "icedem/io/history_writer.hpp"
@@ -580,6 +581,12 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
         c.ice.thickness, m.layers, m.lattice_thickness, m.mass_thickness, m.stack_thickness);
     std::printf("steps                %lld to t = %g s\n", static_cast<long long>(m.steps),
                 c.time.end_time);
+    std::printf(
+        "domain length        without feed the sheet must be L >= V t_end + 2 Dp = %.4g m; with "
+        "feed (ice.feed) %.4g m of domain (L = %g m of sheet to the clearing line) for any "
+        "t_end (physics.md 7, 10); this case: ice.feed = %s\n",
+        domainLengthWithoutFeed(c), domainLengthWithFeed(c, m), c.ice.length,
+        c.ice.feed ? "true" : "false");
     if (m.pile_fixed)
       std::printf("pile                 fixed, diameter %g m\n", c.pile.diameter);
     else

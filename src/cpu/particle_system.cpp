@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "icedem/core/for_each_host.hpp"
+#include "icedem/kernels/feed.hpp"
 #include "icedem/kernels/forces.hpp"
 #include "icedem/kernels/integrate.hpp"
 #include "icedem/kernels/neighbors.hpp"
@@ -193,6 +194,24 @@ double* ParticleSystem::ghostRefreshBuffer(int side, int n) {
 
 void ParticleSystem::unpackGhostRefresh(int side, int first, int n) {
   forEachHost(n, UnpackGhosts{m_host.view(), first, m_refresh_in[side & 1].data()});
+}
+
+void ParticleSystem::clearMarks(const ClearRule& r, std::vector<int32_t>& marks) {
+  marks.resize(static_cast<size_t>(m_host.nOwned()));
+  forEachHost(m_host.nOwned(), ClearMark{m_host.view(), r, marks.data()});
+}
+
+void ParticleSystem::applyFeedEdit(const FeedEditLists& e) {
+  forEachHost(m_host.nOwned(),
+              FeedEdit{m_host.view(), e.removed.data(), static_cast<int>(e.removed.size()),
+                       e.add_gid.data(), e.add_partner.data(), static_cast<int>(e.add_gid.size()),
+                       e.release_lo, e.release_hi, e.layers, e.row_lo, e.row_hi});
+}
+
+void ParticleSystem::growGidSpace(int64_t n) {
+  if (n <= m_global_count) return;
+  m_global_count = n;
+  m_local_of_gid.assign(static_cast<size_t>(n), -1);
 }
 
 void ParticleSystem::unpackGhosts(int first, const std::vector<double>& in) {

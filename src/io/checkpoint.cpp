@@ -44,6 +44,23 @@ void forEachStateField(Store& s, F&& f) {
 const char* kParticlesGroup = "particles";
 const char* kPileDataset = "pile_state";
 const char* kCutsDataset = "decomposition_cuts";
+const char* kFeedDataset = "feed_state";
+constexpr size_t kFeedWords = 5;
+
+std::vector<double> packFeed(const FeedState& f) {
+  return {f.shift, static_cast<double>(f.columns_fed), static_cast<double>(f.fed),
+          static_cast<double>(f.removed), static_cast<double>(f.particles)};
+}
+
+FeedState unpackFeed(const std::vector<double>& v) {
+  FeedState f;
+  f.shift = v[0];
+  f.columns_fed = static_cast<int64_t>(v[1]);
+  f.fed = static_cast<int64_t>(v[2]);
+  f.removed = static_cast<int64_t>(v[3]);
+  f.particles = static_cast<int64_t>(v[4]);
+  return f;
+}
 
 uint64_t fnv1a64(const std::string& s) {
   uint64_t h = 1469598103934665603ULL;
@@ -202,6 +219,13 @@ std::string inspect(const std::string& path, CheckpointInfo& info) {
   if (!err.empty()) return err;
   if (static_cast<int64_t>(info.cuts.size()) != info.rank_count + 1)
     return std::string("dataset /") + kCutsDataset + " must hold rank_count + 1 values";
+  info.feed_state.clear();
+  if (H5Lexists(r, kFeedDataset, H5P_DEFAULT) > 0) {
+    err = small(kFeedDataset, info.feed_state);
+    if (!err.empty()) return err;
+    if (info.feed_state.size() != kFeedWords)
+      return std::string("dataset /") + kFeedDataset + " must hold 5 values";
+  }
   return "";
 }
 
@@ -277,13 +301,14 @@ std::string CheckpointWriter::write(Simulation& sim) {
   ps.syncToHost();
   ParticleStore& h = ps.host();
   const int n = h.nOwned();
-  const int64_t total = sim.lattice().count();
+  const int64_t total = sim.particleCount();
   if (m_comm.sumAll(static_cast<int64_t>(n)) != total)
     throw std::runtime_error("checkpoint: the ranks do not hold every particle exactly once");
   std::vector<int32_t> order;
   std::vector<int64_t> gids;
   h5::ownedInGidOrder(h, order, gids);
-  const std::vector<h5::RowRun> runs = h5::rowRuns(gids);
+  const std::vector<int64_t> rows = h5::liveRows(gids, sim.feed() == nullptr, m_comm);
+  const std::vector<h5::RowRun> runs = h5::rowRuns(rows);
 
   // Every history sample up to this step is on disk before the checkpoint exists.
   sim.flushHistory();
@@ -360,7 +385,7 @@ std::string CheckpointWriter::write(Simulation& sim) {
       for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
         const size_t i = static_cast<size_t>(order[k]);
         for (size_t s = 0; s < w; ++s) out[k * w + s] = v[i * w + s];
-        sum += checksum::row(gids[k], out + k * w, w * sizeof(T));
+        sum += checksum::row(rows[k], out + k * w, w * sizeof(T));
       }
       names.push_back(name);
       sums.push_back(sum);
@@ -379,6 +404,12 @@ std::string CheckpointWriter::write(Simulation& sim) {
            {std::make_pair(kPileDataset, &pile), std::make_pair(kCutsDataset, &cuts)}) {
         h5::Handle d(H5Dopen2(r, name, H5P_DEFAULT));
         h5::uint64Attr(d.get(), kChecksumAttr, valuesChecksum(*values));
+      }
+      if (sim.feed()) {
+        const std::vector<double> feed = packFeed(sim.feed()->state());
+        h5::writeSmall(r, kFeedDataset, feed, m_comm.isRoot());
+        h5::Handle d(H5Dopen2(r, kFeedDataset, H5P_DEFAULT));
+        h5::uint64Attr(d.get(), kChecksumAttr, valuesChecksum(feed));
       }
     });
     if (!steps.failed()) {
@@ -516,6 +547,7 @@ CheckpointInfo readCheckpointInfo(const std::string& path, const Communicator& c
   comm.broadcast(info.icedem_version, 0);
   comm.broadcast(info.pile_state, 0);
   comm.broadcast(info.cuts, 0);
+  comm.broadcast(info.feed_state, 0);
   info.format_version = static_cast<int64_t>(num[0]);
   info.step = static_cast<int64_t>(num[1]);
   info.time = num[2];
@@ -536,7 +568,7 @@ CheckpointInfo readCheckpointInfo(const std::string& path, const Communicator& c
 
 void checkCheckpointFits(const CheckpointInfo& info, const Config& c, int64_t particles,
                          bool force) {
-  if (info.particles != particles) {
+  if (info.feed_state.empty() && info.particles != particles) {
     std::ostringstream os;
     os << "it holds " << info.particles << " particles, the case's lattice has " << particles;
     refuse(info.path, os.str());
@@ -591,9 +623,14 @@ void readCheckpointParticles(const CheckpointInfo& info, const Communicator& com
         break;
       }
   }
+  // Without feed row k holds gid k; with it the gids ascend (with gaps).
+  const bool dense = info.feed_state.empty();
   if (err.empty())
     for (int k = 0; k < count; ++k)
-      if (store.gid[static_cast<size_t>(k)] != first + k) {
+      if (dense ? store.gid[static_cast<size_t>(k)] != first + k
+                : (store.gid[static_cast<size_t>(k)] < 0 ||
+                   (k > 0 &&
+                    store.gid[static_cast<size_t>(k)] <= store.gid[static_cast<size_t>(k) - 1]))) {
         err = "corrupt: row " + std::to_string(first + k) + " of /particles/gid holds " +
               std::to_string(store.gid[static_cast<size_t>(k)]);
         break;
@@ -616,6 +653,7 @@ void restoreCheckpoint(Simulation& sim, LoadedCheckpoint& ck, int64_t step) {
   sim.restoreState(step, ck.info.failures_total, ck.info.failures_since_sample, ck.info.pile_state,
                    cuts);
   sim.restoreFailureCauses(ck.info.failures_shear_total, ck.info.failures_instant_total);
+  if (!ck.info.feed_state.empty()) sim.restoreFeed(unpackFeed(ck.info.feed_state));
 }
 
 void restoreCheckpoint(Simulation& sim, const CheckpointInfo& info) {
@@ -626,6 +664,7 @@ void restoreCheckpoint(Simulation& sim, const CheckpointInfo& info) {
   sim.restoreState(info.step, info.failures_total, info.failures_since_sample, info.pile_state,
                    cuts);
   sim.restoreFailureCauses(info.failures_shear_total, info.failures_instant_total);
+  if (!info.feed_state.empty()) sim.restoreFeed(unpackFeed(info.feed_state));
 }
 
 }  // namespace icedem

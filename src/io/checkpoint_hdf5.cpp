@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
@@ -157,6 +158,22 @@ Handle openParallel(const std::string& path) {
 Handle openSerial(const std::string& path) {
   silenceErrors();
   return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+}
+
+std::vector<int64_t> liveRows(const std::vector<int64_t>& gids, bool dense,
+                              const Communicator& comm) {
+  if (dense) return gids;
+  std::vector<double> mine(gids.size());
+  for (size_t k = 0; k < gids.size(); ++k) std::memcpy(&mine[k], &gids[k], sizeof(double));
+  std::vector<double> all = comm.gatherv(mine, 0);
+  comm.broadcast(all, 0);
+  std::vector<int64_t> live(all.size());
+  for (size_t k = 0; k < all.size(); ++k) std::memcpy(&live[k], &all[k], sizeof(double));
+  std::sort(live.begin(), live.end());
+  std::vector<int64_t> rows(gids.size());
+  for (size_t k = 0; k < gids.size(); ++k)
+    rows[k] = std::lower_bound(live.begin(), live.end(), gids[k]) - live.begin();
+  return rows;
 }
 
 void ownedInGidOrder(const ParticleStore& h, std::vector<int32_t>& order,

@@ -72,6 +72,12 @@ std::vector<RowRun> rowRuns(const std::vector<int64_t>& sorted_gids);
 void ownedInGidOrder(const ParticleStore& h, std::vector<int32_t>& order,
                      std::vector<int64_t>& gids);
 
+/// Collective: the rows of the owned gids (ascending) among every rank's.
+/// `dense` (no feed: gids are 0..N-1): the gid itself; else its rank among
+/// the live gids (a fed run's gids have gaps where elements were removed).
+std::vector<int64_t> liveRows(const std::vector<int64_t>& gids, bool dense,
+                              const Communicator& comm);
+
 /// Collective: creates the dataset `name` under `loc`, `rows` rows of
 /// `width` values (width 0: a 1-D dataset), and writes this rank's rows
 /// `runs` from `data` (rows in run order, `width` values each).

@@ -39,6 +39,10 @@ const Column kColumns[] = {
     {"pile_contacts", "1", true},
     {"bond_failures_shear_total", "1", true},
     {"bond_failures_instant_total", "1", true},
+    {"particles", "1", true},
+    {"particles_fed_total", "1", true},
+    {"particles_removed_total", "1", true},
+    {"removed_mass_total", "kg", false},
 };
 constexpr int kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
 
@@ -46,11 +50,17 @@ double realColumn(const HistorySample& s, int c) {
   const double v[] = {s.time,    s.force_x,    s.force_y,       s.moment_z,
                       s.pile_x,  s.pile_y,     s.pile_rotation, s.pile_vx,
                       s.pile_vy, s.pile_omega, s.ice_speed,     s.relative_velocity};
-  return v[c];
+  return c < 12 ? v[c] : s.removed_mass_total;
 }
 int64_t intColumn(const HistorySample& s, int c) {
-  const int64_t v[] = {s.bond_failures, s.bond_failures_total, s.pile_contacts,
-                       s.bond_failures_shear_total, s.bond_failures_instant_total};
+  const int64_t v[] = {s.bond_failures,
+                       s.bond_failures_total,
+                       s.pile_contacts,
+                       s.bond_failures_shear_total,
+                       s.bond_failures_instant_total,
+                       s.particles,
+                       s.particles_fed_total,
+                       s.particles_removed_total};
   return v[c - 12];
 }
 

@@ -78,12 +78,13 @@ SnapshotWriter::SnapshotWriter(std::string out_dir, const Simulation& sim)
       int64_t n = 0;
       const bool ok = f.valid() && h5::readDoubleAttr(f.get(), "time", t) &&
                       h5::readInt64Attr(f.get(), "particles", n);
+      const bool vertex = ok && H5Lexists(f.get(), "vertex", H5P_DEFAULT) > 0;
       f.reset();
       if (!ok || t > now + tol) {
         fs::remove(e.path(), ec);
         continue;
       }
-      m_entries.push_back({index, t, n});
+      m_entries.push_back({index, t, n, vertex});
     }
     std::sort(m_entries.begin(), m_entries.end(),
               [](const Entry& a, const Entry& b) { return a.index < b.index; });
@@ -100,12 +101,16 @@ void SnapshotWriter::write(Simulation& sim) {
   ps.syncToHost();
   const ParticleStore& h = ps.host();
   const int n = h.nOwned();
-  const int64_t total = sim.lattice().count();
+  const int64_t total = sim.particleCount();
   const int64_t index = sim.stepIndex() / m_every;
   std::vector<int32_t> order;
   std::vector<int64_t> gids;
   h5::ownedInGidOrder(h, order, gids);
-  const std::vector<h5::RowRun> runs = h5::rowRuns(gids);
+  // With ice.feed gids have gaps: rows are the live particles in gid order,
+  // and /vertex (the row numbers) is the XDMF connectivity.
+  const bool dense = sim.feed() == nullptr;
+  const std::vector<int64_t> row_of = h5::liveRows(gids, dense, m_comm);
+  const std::vector<h5::RowRun> runs = h5::rowRuns(row_of);
   const hsize_t rows = static_cast<hsize_t>(total);
 
   const std::string path = m_dir + "/" + fileName(index), tmp = path + ".tmp";
@@ -182,6 +187,8 @@ void SnapshotWriter::write(Simulation& sim) {
         h5::writeRows(r, "contact_force", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, rows, 0, runs,
                       v1.data());
         h5::writeRows(r, "gid", H5T_STD_I64LE, H5T_NATIVE_INT64, rows, 0, runs, gids.data());
+        if (!dense)
+          h5::writeRows(r, "vertex", H5T_STD_I64LE, H5T_NATIVE_INT64, rows, 0, runs, row_of.data());
         for (size_t k = 0; k < un; ++k)
           i1[k] = (h.flags[static_cast<size_t>(order[k])] & kFlagBoundary) ? 1 : 0;
         h5::writeRows(r, "boundary", H5T_STD_I32LE, H5T_NATIVE_INT32, rows, 0, runs, i1.data());
@@ -205,7 +212,7 @@ void SnapshotWriter::write(Simulation& sim) {
     if (ec) {
       err = "snapshot: cannot rename " + tmp + ": " + ec.message();
     } else {
-      const Entry e{index, sim.time(), total};
+      const Entry e{index, sim.time(), total, !dense};
       auto it = std::lower_bound(m_entries.begin(), m_entries.end(), e,
                                  [](const Entry& a, const Entry& b) { return a.index < b.index; });
       if (it != m_entries.end() && it->index == index)
@@ -242,10 +249,12 @@ void SnapshotWriter::writeIndex() const {
       o << "      <Grid Name=\"" << name.substr(0, name.size() - 3) << "\" GridType=\"Uniform\">\n"
         << "        <Time Value=\"" << fmtTime(e.time)
         << "\"/>\n"
-        // One vertex cell per particle; the connectivity is /gid (= row).
+        // One vertex cell per particle; the connectivity is /gid (= row),
+        // or /vertex where gids have gaps (ice.feed).
         << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
         << "\" NodesPerElement=\"1\">\n          <DataItem Dimensions=\"" << n
-        << "\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << file << ":/gid</DataItem>\n"
+        << "\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << file
+        << (e.vertex ? ":/vertex" : ":/gid") << "</DataItem>\n"
         << "        </Topology>\n";
       for (const FieldDesc& fd : kFields) {
         const std::string dims = fd.width ? n + " " + std::to_string(fd.width) : n;

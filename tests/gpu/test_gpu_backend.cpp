@@ -433,6 +433,51 @@ TEST(GpuBackend, RebuildsMoveOnlyMigrantsAndGhosts) {
         *std::max_element(r.begin(), r.end()));
 }
 
+// Endless ice (physics.md §10): feed events create elements, add bonds to
+// their partners, release a driven column and remove cleared elements, all
+// in the backend's memory. Through the first removals the emulation must
+// match the CPU bit for bit, and a GPU must never copy its whole state.
+TEST(GpuBackend, FeedEventsEditTheStateInPlace) {
+  ICEDEM_REQUIRE_GPU();
+  const Communicator comm = Communicator::world();
+  Simulation cpu(loadCase("tests/cases/feed_strip.toml", BackendKind::Cpu), comm, quiet());
+  Simulation gpu(loadCase("tests/cases/feed_strip.toml", BackendKind::Cuda), comm, quiet());
+  cpu.setup();
+  gpu.setup();
+  ParticleSystemGPU& g = gpuOf(gpu);
+  const long long up0 = g.copiesToDevice(), down0 = g.copiesToHost();
+  // Until 100 steps past the first removal (about 0.1 s: 11,000 steps).
+  int64_t after = -1;
+  for (int64_t k = 0; k < cpu.model().steps && after != 0; ++k) {
+    cpu.step();
+    gpu.step();
+    if (after < 0 && cpu.feed()->state().removed > 0) after = 100;
+    if (after > 0) --after;
+  }
+  ASSERT_EQ(after, 0) << "no element was removed: the test means nothing";
+  EXPECT_EQ(g.copiesToDevice(), up0) << "a feed event uploaded the whole state";
+  EXPECT_EQ(g.copiesToHost(), down0) << "a feed event downloaded the whole state";
+  EXPECT_EQ(gpu.feed()->state().fed, cpu.feed()->state().fed);
+  if (emulated(gpu)) {
+    EXPECT_EQ(gpu.feed()->state().removed, cpu.feed()->state().removed);
+    g.syncToHost();
+    Rel rel[kGroups];
+    std::string why;
+    const bool ok = compareStates(g.host(), cpu.particles().host(), rel, why);
+    EXPECT_TRUE(ok) << why;
+    const std::vector<double> r = combine(rel, ok);
+    for (int q = 0; q < kGroups; ++q) EXPECT_EQ(r[static_cast<size_t>(q)], 0.0) << kGroupNames[q];
+  }
+  if (isRoot())
+    std::printf(
+        "[ gpu      ] feed: %lld fed, %lld removed (CPU %lld) by step %lld, no whole-state "
+        "copy\n",
+        static_cast<long long>(gpu.feed()->state().fed),
+        static_cast<long long>(gpu.feed()->state().removed),
+        static_cast<long long>(cpu.feed()->state().removed),
+        static_cast<long long>(gpu.stepIndex()));
+}
+
 // run.cuda_aware_mpi: the per-step ghost refresh hands device buffers to
 // MPI. Where MPI cannot take them (a GPU with a non-CUDA-aware MPI, as on
 // the lent machine) the run must refuse at once with the key and the fix;

@@ -55,11 +55,15 @@ struct CheckpointInfo {
   int64_t failures_total = 0, failures_since_sample = 0;
   int64_t failures_shear_total = 0, failures_instant_total = 0;  ///< by cause (physics.md §5)
   int64_t rank_count = 0;                                        ///< ranks that wrote it
-  int64_t particles = 0;            ///< N: rows of every particle dataset
-  std::string config;               ///< resolved configuration (TOML) of the run
-  uint64_t config_hash = 0;         ///< configHash of that configuration
-  std::vector<double> pile_state;   ///< Pile::pack()
-  std::vector<double> cuts;         ///< slab cuts, rank_count + 1 values
+  int64_t particles = 0;           ///< N: rows of every particle dataset
+  std::string config;              ///< resolved configuration (TOML) of the run
+  uint64_t config_hash = 0;        ///< configHash of that configuration
+  std::vector<double> pile_state;  ///< Pile::pack()
+  std::vector<double> cuts;        ///< slab cuts, rank_count + 1 values
+  /// ice.feed (physics.md §10): FeedState as shift, columns_fed, fed,
+  /// removed, particles; empty without feed. Rows are then the live
+  /// particles in gid order (gids have gaps), dataset gid names each row's.
+  std::vector<double> feed_state;
   bool checksummed = false;         ///< format 2: the checksums below are verified
   std::vector<uint64_t> checksums;  ///< of each particle dataset, in field order
 };

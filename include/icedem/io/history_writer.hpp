@@ -22,6 +22,9 @@ struct HistorySample {
   double ice_speed = 0, relative_velocity = 0;
   int64_t bond_failures = 0, bond_failures_total = 0, pile_contacts = 0;
   int64_t bond_failures_shear_total = 0, bond_failures_instant_total = 0;
+  /// Elements in the domain, and fed and removed since the start (ice.feed, physics.md §10).
+  int64_t particles = 0, particles_fed_total = 0, particles_removed_total = 0;
+  double removed_mass_total = 0;  ///< [kg] of the removed elements
 };
 
 /// Root attributes of the history file.

@@ -44,6 +44,7 @@ class SnapshotWriter {
     int64_t index;
     double time;
     int64_t particles;
+    bool vertex;  ///< connectivity in /vertex (ice.feed), else /gid
   };
   void writeIndex() const;
 

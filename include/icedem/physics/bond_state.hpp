@@ -9,7 +9,9 @@
 namespace icedem {
 
 /// Bond slot status codes.
-enum BondStatus : int { kBondEmpty = 0, kBondIntact = 1, kBondBroken = 2 };
+/// kBondRemoved: the partner was removed by the clearing of a fed run
+/// (physics.md §10), which is not a failure.
+enum BondStatus : int { kBondEmpty = 0, kBondIntact = 1, kBondBroken = 2, kBondRemoved = 3 };
 
 /// Why a bond failed (physics.md §5), as the failure laws report it: 0 for
 /// a bond that holds, else the mode (tension or shear) plus the flag
