@@ -6,6 +6,7 @@
 
 #include "icedem/core/for_each_host.hpp"
 #include "icedem/kernels/pack.hpp"
+#include "icedem/number_text.hpp"
 
 namespace icedem {
 
@@ -50,10 +51,10 @@ IceFeed::IceFeed(const Config& c, const ModelParameters&, const HcpLattice& lat,
   const double rp = 0.5 * c.pile.diameter;
   const double down = clearDownstream(c);
   if (!(down > rp + c.ice.diameter))
-    throw ConfigError("ice.clear_downstream", std::to_string(c.ice.clear_downstream),
+    throw ConfigError("ice.clear_downstream", shortestDecimal(c.ice.clear_downstream),
                       "clears elements touching the pile; expected a distance past the pile axis "
                       "above Dp/2 + D = " +
-                          std::to_string(rp + c.ice.diameter) + " m, or < 0 for 2 Dp");
+                          shortestDecimal(rp + c.ice.diameter) + " m, or < 0 for 2 Dp");
   m_rule.x_down = axis_x + down;
   // Laterally: one element diameter outside the lattice's y extent.
   double x, y_lo, y_hi, z;

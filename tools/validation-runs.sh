@@ -22,6 +22,10 @@
 #   wt@V@END@L    wind turbine at V m/s to END s on an L m sheet (L >= V END
 #                 + 2 Dp, inputs/wind_turbine.toml), named wt_V; checkpoints
 #                 every 4 wall minutes, so wt_V_more continues it
+#   wtfeed@V@END@L@C  wind turbine at V m/s to END s with ice.feed (physics.md
+#                 10): an L m sheet fed at x-, cleared C m past the pile axis;
+#                 named wtfeed_V, checkpoints every 4 wall minutes
+#                 (wtfeed_V_more continues it)
 #   strip@MODEL@D the 3 m strip with element diameter D m (the element-size
 #                 sensitivity; MODEL hybrid or mc), named strip_MODEL_DDDDD
 #   bohai@MODEL@END@L  the Bohai case (MODEL hybrid or mc, paper width 10 m)
@@ -115,6 +119,11 @@ stream() {
         IFS=@ read -r _ v e l <<< "$r"
         one "wt_${v/./}" inputs/wind_turbine.toml --set ice.speed="$v" --set ice.length="$l" \
           --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time "$e" ;;
+      wtfeed@*)
+        IFS=@ read -r _ v e l c <<< "$r"
+        one "wtfeed_${v/./}" inputs/wind_turbine.toml --set ice.speed="$v" --set ice.length="$l" \
+          --set ice.feed=true --set ice.clear_downstream="$c" --set output.snapshot_interval=0 \
+          --set output.checkpoint_minutes=4 --end-time "$e" ;;
       strip@*)
         IFS=@ read -r _ m d <<< "$r"
         local f=inputs/bohai_hybrid.toml; [ "$m" = mc ] && f=inputs/bohai_mohr_coulomb.toml

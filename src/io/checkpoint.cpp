@@ -242,7 +242,17 @@ uint64_t configHash(const Config& c) {
   n.run.backend = BackendKind::Cpu;
   n.run.cuda_aware_mpi = false;
   n.neighbor.adaptive_skin = true;  // changes when lists are rebuilt, never the results
-  return fnv1a64(toTomlString(n));
+  std::string text = toTomlString(n);
+  // A case without feed hashes as before the feed's keys existed, so the
+  // checkpoints of earlier runs still continue (physics.md §10).
+  if (!n.ice.feed)
+    for (const char* line : {"feed = false", "clear_downstream = -1.0", "clear_fragment_size = 10",
+                             "clear_fragment_distance = -1.0"}) {
+      const std::string l = std::string("\n") + line + "\n";
+      const size_t at = text.find(l);
+      if (at != std::string::npos) text.erase(at, l.size() - 1);
+    }
+  return fnv1a64(text);
 }
 
 std::string hashHex(uint64_t h) {

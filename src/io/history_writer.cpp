@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -84,6 +85,20 @@ void stringAttr(hid_t loc, const char* name, const std::string& value) {
   check(H5Awrite(a.get(), type.get(), value.empty() ? "" : value.c_str()), name);
 }
 
+/// Creates column c of /history, extendible, with `rows` rows.
+hid_t createColumn(hid_t group, int c, hsize_t rows) {
+  hsize_t unlimited = H5S_UNLIMITED, chunk = 1024;
+  h5::Handle space(checkId(H5Screate_simple(1, &rows, &unlimited), kColumns[c].name));
+  h5::Handle dcpl(checkId(H5Pcreate(H5P_DATASET_CREATE), kColumns[c].name));
+  check(H5Pset_chunk(dcpl.get(), 1, &chunk), kColumns[c].name);
+  const hid_t d = checkId(
+      H5Dcreate2(group, kColumns[c].name, kColumns[c].integer ? H5T_STD_I64LE : H5T_IEEE_F64LE,
+                 space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+      kColumns[c].name);
+  stringAttr(d, "units", kColumns[c].units);
+  return d;
+}
+
 template <class T>
 void scalarAttr(hid_t loc, const char* name, T value, hid_t type) {
   h5::Handle space(checkId(H5Screate(H5S_SCALAR), name));
@@ -140,8 +155,16 @@ HistoryWriter::HistoryWriter(const std::string& path, const HistoryAttributes& a
     if (resume) {
       m.file = checkId(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open");
       m.group = checkId(H5Gopen2(m.file, "/history", H5P_DEFAULT), "open /history");
-      for (int c = 0; c < kNumColumns; ++c)
+      // A history begun by an older icedem lacks the later columns (the
+      // feed's): they are added below, filled for its rows.
+      std::vector<int> missing;
+      for (int c = 0; c < kNumColumns; ++c) {
+        if (H5Lexists(m.group, kColumns[c].name, H5P_DEFAULT) <= 0 && c > 0) {
+          missing.push_back(c);
+          continue;
+        }
         m.dsets[c] = checkId(H5Dopen2(m.group, kColumns[c].name, H5P_DEFAULT), kColumns[c].name);
+      }
       // Keep the rows with time <= resume_time. Both are step * dt, so half a
       // step of tolerance is plenty; a fraction of the sample interval is not:
       // a restart a few steps before a sample would keep that sample and then
@@ -156,24 +179,31 @@ HistoryWriter::HistoryWriter(const std::string& path, const HistoryAttributes& a
       hsize_t keep = 0;
       const double tol = 0.5 * at.time_step;
       while (keep < n && t[keep] <= resume_time + tol) ++keep;
-      for (int c = 0; c < kNumColumns; ++c) check(H5Dset_extent(m.dsets[c], &keep), "truncate");
+      for (int c = 0; c < kNumColumns; ++c)
+        if (std::find(missing.begin(), missing.end(), c) == missing.end())
+          check(H5Dset_extent(m.dsets[c], &keep), "truncate");
+      for (int c : missing) {
+        // Without feed: the lattice's count, nothing fed or removed.
+        m.dsets[c] = createColumn(m.group, c, keep);
+        if (keep == 0) continue;
+        const bool count = std::string(kColumns[c].name) == "particles";
+        if (kColumns[c].integer) {
+          const std::vector<int64_t> v(keep, count ? at.particles : 0);
+          check(H5Dwrite(m.dsets[c], H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
+                kColumns[c].name);
+        } else {
+          const std::vector<double> v(keep, 0.0);
+          check(H5Dwrite(m.dsets[c], H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
+                kColumns[c].name);
+        }
+      }
       m_rows = static_cast<int64_t>(keep);
       if (keep > 0) m_last_time = t[keep - 1];
     } else {
       m.file = checkId(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create");
       m.group = checkId(H5Gcreate2(m.file, "/history", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                         "create /history");
-      hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = 1024;
-      for (int c = 0; c < kNumColumns; ++c) {
-        h5::Handle space(checkId(H5Screate_simple(1, &zero, &unlimited), kColumns[c].name));
-        h5::Handle dcpl(checkId(H5Pcreate(H5P_DATASET_CREATE), kColumns[c].name));
-        check(H5Pset_chunk(dcpl.get(), 1, &chunk), kColumns[c].name);
-        m.dsets[c] = checkId(H5Dcreate2(m.group, kColumns[c].name,
-                                        kColumns[c].integer ? H5T_STD_I64LE : H5T_IEEE_F64LE,
-                                        space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
-                             kColumns[c].name);
-        stringAttr(m.dsets[c], "units", kColumns[c].units);
-      }
+      for (int c = 0; c < kNumColumns; ++c) m.dsets[c] = createColumn(m.group, c, 0);
     }
     const hid_t root = m.file;
     stringAttr(root, "icedem_version", at.version);

@@ -184,6 +184,13 @@ def scenario_plain():
     the pile at (L - 2 Dp) / V = 0.1 s. The feed is bookkeeping, so the
     loads must agree until then."""
     w = fresh("plain")
+    # icedem info: the domain each needs. Without feed L >= V t_end + 2 Dp
+    # = 2 x 0.3 + 0.2 = 0.8 m; with it nb D + L + r + gap + Dp/2 + clearing
+    # = 0.1344 + 0.4 + 0.0224 + 0.005 + 0.05 + 0.15 = 0.7618 m.
+    text = run(1, ["info", ARGS.case])
+    line = [l for l in text.splitlines() if l.startswith("domain length")]
+    if not line or "= 0.8 m" not in line[0] or "0.7618 m of domain" not in line[0]:
+        fail("plain: icedem info does not print the domain lengths: %s" % line)
     end = 0.1
     h = {}
     for name, extra in (("fed", []), ("plain", ["--set", "ice.feed=false"])):
