@@ -116,6 +116,11 @@ else()
   find_program(ICEDEM_PYTHON python3 REQUIRED)
 endif()
 
+# `icedem lab` draws its curves with this tool and interpreter (docs/calibration.md).
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/src/lab/lab_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             ICEDEM_LAB_PLOT="${CMAKE_SOURCE_DIR}/tools/icedem-lab-plot"
+             ICEDEM_LAB_PYTHON="${ICEDEM_PYTHON}")
+
 if(ICEDEM_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -18,6 +18,7 @@
 #include "icedem/config.hpp"
 #include "icedem/io/checkpoint.hpp"
 #include "icedem/io/output_error.hpp"
+#include "icedem/lab/lab_command.hpp"
 #include "icedem/simulation.hpp"
 
 int main(int argc, char** argv) {
@@ -88,6 +89,28 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", opt.bench_steps, "timed steps (after the setup)");
   bench->add_option("--backend", opt.backend, "cpu or cuda");
 
+  // The virtual laboratory (docs/calibration.md).
+  icedem::LabOptions lab_opt;
+  CLI::App* lab =
+      app.add_subcommand("lab", "a laboratory test on a specimen of the case's lattice");
+  lab->add_option("specimen", lab_opt.specimen,
+                  "tension, compression, bending, cantilever, waves or size")
+      ->required();
+  CLI::App* calibrate =
+      app.add_subcommand("calibrate", "fit the micro-parameters to target ice properties");
+  calibrate->add_option("--target", lab_opt.targets, "youngs=PA, compressive=PA, flexural=PA")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->required();
+  for (CLI::App* cmd : {lab, calibrate}) {
+    cmd->add_option("case", lab_opt.case_path, "case file (TOML)")->required();
+    setOption(cmd);
+    cmd->add_option("--out", lab_opt.out_dir, "folder of the curves (default out/lab)");
+    cmd->add_option("--rate", lab_opt.rate_scale, "factor on the default loading rate");
+    cmd->add_flag("--json", lab_opt.json, "machine-readable output");
+  }
+  lab->add_option("--axis", lab_opt.axis, "x, y or z (tension, compression; default all)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -104,6 +127,9 @@ int main(int argc, char** argv) {
     }
     if (*info) return icedem::commandInfo(opt, comm);
     if (*bench) return icedem::commandBench(opt, comm);
+    lab_opt.overrides = opt.overrides;
+    if (*lab) return icedem::commandLab(lab_opt, comm);
+    if (*calibrate) return icedem::commandCalibrate(lab_opt, comm);
     if (*config) {
       if (comm.isRoot()) std::cout << icedem::defaultsDocumented();
       return 0;
