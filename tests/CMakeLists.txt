@@ -67,6 +67,12 @@ add_test(NAME regression_demo
 set_tests_properties(regression_demo PROPERTIES LABELS regression PROCESSORS 2
                      ENVIRONMENT OMP_NUM_THREADS=1)
 
+# issue 15: `icedem lab` / `icedem calibrate` on the command line (JSON, HDF5, PNG, bad input).
+add_test(NAME regression_lab_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/lab_cli.sh $<TARGET_FILE:icedem>
+                 ${CMAKE_SOURCE_DIR}/inputs/demo.toml ${CMAKE_CURRENT_BINARY_DIR}/lab_cli ${ICEDEM_PYTHON})
+set_tests_properties(regression_lab_cli PROPERTIES LABELS regression ENVIRONMENT OMP_NUM_THREADS=1)
+
 # issue 14: the default step is stable in the stiffest state for every legal
 # damping input (0 failures of unbreakable bonds, no element above 2 m/s), and
 # the run-time guard stops a run with one line and exit 1, history kept.

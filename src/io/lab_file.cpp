@@ -36,6 +36,19 @@ void doubleAttribute(hid_t loc, const char* name, double value) {
     throw OutputError(std::string("lab file: attribute ") + name + ": " + h5::errorText());
 }
 
+/// The unit a column's name ends with (stress_Pa, velocity_far_m_s); "1" for
+/// none (strains, counts).
+std::string unitOf(const std::string& name) {
+  const char* units[][2] = {{"_m_s", "m/s"}, {"_Pa", "Pa"}, {"_N", "N"}, {"_m", "m"}, {"_s", "s"}};
+  for (const auto& u : units) {
+    const std::string suffix = u[0];
+    if (name.size() > suffix.size() &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return u[1];
+  }
+  return "1";
+}
+
 void column(hid_t loc, const std::string& name, const std::vector<double>& v) {
   const hsize_t n = v.size();
   h5::Handle space(H5Screate_simple(1, &n, nullptr));
@@ -44,6 +57,7 @@ void column(hid_t loc, const std::string& name, const std::vector<double>& v) {
   checked(set.get(), "lab file: dataset " + name);
   if (n > 0 && H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     throw OutputError("lab file: dataset " + name + ": " + h5::errorText());
+  stringAttribute(set.get(), "units", unitOf(name));
 }
 
 }  // namespace

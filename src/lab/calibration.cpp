@@ -51,6 +51,13 @@ struct StrengthProbe {
   }
 };
 
+/// The largest relative misfit: the stopping test (each target met).
+double worstMisfit(const std::vector<double>& y, const std::vector<double>& t) {
+  double w = 0.0;
+  for (size_t k = 0; k < y.size(); ++k) w = std::max(w, std::fabs(y[k] / t[k] - 1.0));
+  return w;
+}
+
 double relMisfit(const std::vector<double>& y, const std::vector<double>& t) {
   double s = 0.0;
   for (size_t k = 0; k < y.size(); ++k) s += (y[k] / t[k] - 1.0) * (y[k] / t[k] - 1.0);
@@ -145,7 +152,7 @@ CalibrationResult calibrate(const Config& c, const CalibrationTargets& t, const 
       // response to a common scale of both strengths is proportional to it).
       for (int it = 0; it <= max_iterations; ++it) {
         y_fit = probe(st, co);
-        if (relMisfit(y_fit, target) < tolerance || it == max_iterations) break;
+        if (worstMisfit(y_fit, target) < tolerance || it == max_iterations) break;
         const double k = target[0] / y_fit[0];
         st *= k;
         co *= k;
@@ -153,7 +160,7 @@ CalibrationResult calibrate(const Config& c, const CalibrationTargets& t, const 
     } else {
       std::vector<Eigen::Vector2d> xs;
       std::vector<std::vector<double>> ys;
-      const double design[3][2] = {{1.0, 1.0}, {1.3, 1.0}, {1.0, 1.3}};
+      const double design[3][2] = {{1.0, 1.0}, {1.15, 1.0}, {1.0, 1.15}};
       for (const auto& dsg : design) {
         xs.emplace_back(st * dsg[0], co * dsg[1]);
         ys.push_back(probe(xs.back()[0], xs.back()[1]));
@@ -177,7 +184,7 @@ CalibrationResult calibrate(const Config& c, const CalibrationTargets& t, const 
         }
         xs.push_back(x);
         ys.push_back(probe(x[0], x[1]));
-        if (relMisfit(ys.back(), target) < tolerance) break;
+        if (worstMisfit(ys.back(), target) < tolerance) break;
       }
       st = xs.back()[0];
       co = xs.back()[1];

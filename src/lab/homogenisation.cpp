@@ -138,22 +138,41 @@ void bondOperators(const Cell& c, const CellBond& b, double r, MatrixXd& B, Matr
 }
 
 MatrixXd stiffness(const Cell& c, const Laws& L, const std::vector<double>& mult) {
-  const int n = static_cast<int>(c.macro.size()) + 6 * static_cast<int>(c.sites.size());
+  const int nm = static_cast<int>(c.macro.size());
+  const int n = nm + 6 * static_cast<int>(c.sites.size());
   MatrixXd K = MatrixXd::Zero(n, n);
   MatrixXd B, R;
+  // A bond touches the macroscopic dofs and its two sites' 12: its block is
+  // formed on those columns alone and added in place.
+  std::vector<int> cols;
   for (size_t k = 0; k < c.bonds.size(); ++k) {
-    bondOperators(c, c.bonds[k], L.r, B, R);
-    const Vec nv = c.bonds[k].d.normalized();
+    const CellBond& b = c.bonds[k];
+    bondOperators(c, b, L.r, B, R);
+    cols.clear();
+    for (int q = 0; q < nm; ++q) cols.push_back(q);
+    const int sites[2] = {b.i, b.j};
+    for (int e = 0; e < (b.i == b.j ? 1 : 2); ++e)
+      for (int q = 0; q < 6; ++q) cols.push_back(nm + 6 * sites[e] + q);
+    const int m = static_cast<int>(cols.size());
+    MatrixXd bc(3, m), rc(3, m);
+    for (int q = 0; q < m; ++q) {
+      bc.col(q) = B.col(cols[static_cast<size_t>(q)]);
+      rc.col(q) = R.col(cols[static_cast<size_t>(q)]);
+    }
+    const Vec nv = b.d.normalized();
     const Mat3 P = nv * nv.transpose(), T = Mat3::Identity() - P;
     const Mat3 kt = mult[k] * (L.kn * P + L.ks * T);
     const Mat3 kr = L.twist * P + L.bend * T;
-    K += B.transpose() * kt * B + R.transpose() * kr * R;
+    const MatrixXd kb = bc.transpose() * kt * bc + rc.transpose() * kr * rc;
+    for (int p = 0; p < m; ++p)
+      for (int q = 0; q < m; ++q)
+        K(cols[static_cast<size_t>(p)], cols[static_cast<size_t>(q)]) += kb(p, q);
   }
   return K;
 }
 
-/// Pseudo-inverse of a symmetric positive semi-definite matrix (the rigid
-/// modes of the fluctuation field have zero energy).
+/// Pseudo-inverse of a small symmetric positive semi-definite matrix (the
+/// rigid modes of the fluctuation field, the bar's free rotation).
 MatrixXd pseudoInverse(const MatrixXd& a) {
   Eigen::SelfAdjointEigenSolver<MatrixXd> es(a);
   const VectorXd& w = es.eigenvalues();
@@ -161,6 +180,18 @@ MatrixXd pseudoInverse(const MatrixXd& a) {
   VectorXd inv(w.size());
   for (int k = 0; k < w.size(); ++k) inv[k] = w[k] > cut ? 1.0 / w[k] : 0.0;
   return es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+}
+
+/// K^-1 b for the fluctuations' stiffness, whose null space (rigid
+/// translations, and a bar's rotation) carries no energy: a shift of 1e-9
+/// of its largest diagonal makes it definite, changes the condensed
+/// stiffness by about that relative amount, and lets a Cholesky
+/// factorisation (LDLT) do in a fraction of the time what an
+/// eigendecomposition would.
+MatrixXd solveFluctuations(const MatrixXd& k, const MatrixXd& b) {
+  MatrixXd shifted = k;
+  shifted.diagonal().array() += 1e-9 * k.diagonal().maxCoeff();
+  return shifted.ldlt().solve(b);
 }
 
 /// Condensed stiffness over the macroscopic dofs, and the map from them to
@@ -173,9 +204,8 @@ Condensed condense(const Cell& c, const Laws& L, const std::vector<double>& mult
   const MatrixXd K = stiffness(c, L, mult);
   const int nm = static_cast<int>(c.macro.size()), nu = static_cast<int>(K.rows()) - nm;
   const MatrixXd kmm = K.topLeftCorner(nm, nm), kmu = K.topRightCorner(nm, nu);
-  const MatrixXd kuu_inv = pseudoInverse(K.bottomRightCorner(nu, nu));
   Condensed r;
-  r.X = -kuu_inv * kmu.transpose();
+  r.X = -solveFluctuations(K.bottomRightCorner(nu, nu), kmu.transpose());
   r.C = kmm + kmu * r.X;
   return r;
 }
@@ -348,13 +378,29 @@ BarStiffness barStiffness(const ModelParameters& m, int axis, int n1, int n2, bo
   for (int it = 0; it < 20; ++it) {
     const Condensed k = condense(c, L, mult);
     out.youngs = freeStiffness(k.C, axis) / vol;
-    if (it == 0)
-      for (int b = 0; b < 2; ++b) out.bending[b] = freeStiffness(k.C, 3 + b) / length;
     if (!compression) break;
     const std::vector<double> next = activeSet(c, L, k, -freeState(k.C, axis));
     if (next == mult) break;
     mult = next;
   }
+  // Bending closes the contacts on the compressed side: the bar is stiffer
+  // than with its tension modulus throughout (a bimodular beam), and the
+  // two senses of a curvature differ where the cross-section is not
+  // symmetric (ABAB layers).
+  for (int b = 0; b < 2; ++b)
+    for (int sense = 0; sense < 2; ++sense) {
+      std::vector<double> mb(c.bonds.size(), 1.0);
+      double ei = 0.0;
+      for (int it = 0; it < 20; ++it) {
+        const Condensed k = condense(c, L, mb);
+        ei = freeStiffness(k.C, 3 + b) / length;
+        const VectorXd g = (sense == 0 ? 1.0 : -1.0) * freeState(k.C, 3 + b);
+        const std::vector<double> next = activeSet(c, L, k, g);
+        if (next == mb) break;
+        mb = next;
+      }
+      (sense == 0 ? out.bending : out.hogging)[b] = ei;
+    }
   return out;
 }
 

@@ -58,8 +58,8 @@ std::string plotNote(const std::string& h5, const std::string& png) {
   const std::string tool = ICEDEM_LAB_PLOT;
   if (tool.empty() || !std::filesystem::exists(tool))
     return "no PNG: tools/icedem-lab-plot not found (plot " + h5 + " with it)";
-  const std::string cmd = std::string(ICEDEM_LAB_PYTHON) + " '" + tool + "' '" + h5 + "' --out '" +
-                          png + "' > /dev/null 2>&1";
+  const std::string cmd = "env -u DISPLAY " + std::string(ICEDEM_LAB_PYTHON) + " '" + tool + "' '" +
+                          h5 + "' --out '" + png + "' > /dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc == 0) return png;
   return "no PNG: " + std::string(ICEDEM_LAB_PYTHON) +

@@ -4,7 +4,7 @@
 /// homogenised stiffness), so that "quasi-static" means the same number of
 /// transits for every element size and stiffness: tension reaches its
 /// estimated failure strain in 40 transits of the longitudinal wave,
-/// compression its larger estimate in 10, a beam its failure deflection in
+/// compression its larger estimate in 20, a beam its failure deflection in
 /// 5 periods of its first mode. `LabSettings::rate_scale` scales them all;
 /// the quasi-static check halves it (docs/calibration.md §2).
 #include "icedem/lab/specimens.hpp"
@@ -105,9 +105,21 @@ LabResult uniaxialTest(const Config& c, int axis, bool compression, const LabSet
   const ModelParameters m0 = deriveModel(c);
   const int layers = s.layers > 0 ? s.layers : m0.layers;
   std::array<int, 3> n{};
-  if (axis == 2) {
+  const double d = c.ice.diameter;
+  if (compression) {
+    // A prism of square cross-section (side: width_sites rows), 2.5 times
+    // as long: stocky enough not to buckle (a strip of the sheet's 2 layers
+    // buckles out of plane below its crushing strength), as in the paper's
+    // ref. 51 tests. Its layers are its own, not the sheet's.
+    const double side = s.width_sites * spacing(1, d);
+    for (int a = 0; a < 3; ++a)
+      n[static_cast<size_t>(a)] = std::max(2, static_cast<int>(std::lround(side / spacing(a, d))));
+    n[static_cast<size_t>(axis)] =
+        std::max(6, static_cast<int>(std::lround(2.5 * side / spacing(axis, d))));
+  } else if (axis == 2) {
     n = {s.width_sites, s.width_sites, std::max(12, (s.length_sites * 3) / 4)};
   } else {
+    // A strip of the sheet: its layers, width_sites across, length_sites long.
     const int other = axis == 0 ? 1 : 0;
     n[static_cast<size_t>(axis)] =
         axis == 0 ? s.length_sites
@@ -151,13 +163,13 @@ LabResult uniaxialTest(const Config& c, int axis, bool compression, const LabSet
   const double length0 = rig.meanPosition(high, axis, true) - rig.meanPosition(low, axis, true);
 
   // Rate: the failure strain estimate (bond strength over the homogenised
-  // modulus; 4x in compression, where shear and friction fail the bonds) in
-  // 40 (10) transits of the bar wave.
+  // modulus; 10x in compression, where the contacts' chains carry load after
+  // the bonds have failed) in 40 (20) transits of the bar wave.
   const double c_bar = std::sqrt(bar.youngs / bulk.density);
   const double transit = length0 / c_bar;
   const double strength = std::max(c.bond.tensile_strength, compression ? c.bond.cohesion : 0.0);
-  const double eps_ref = strength / bar.youngs * (compression ? 4.0 : 1.0);
-  const double n_transits = (compression ? 10.0 : 40.0) / s.rate_scale;
+  const double eps_ref = strength / bar.youngs * (compression ? 10.0 : 1.0);
+  const double n_transits = (compression ? 20.0 : 40.0) / s.rate_scale;
   const double rate = eps_ref / (n_transits * transit);
   const double v0 = rate * length0;
   const double t_ramp = 4.0 * transit;
@@ -171,6 +183,7 @@ LabResult uniaxialTest(const Config& c, int axis, bool compression, const LabSet
                    "lateral_strain", "stress_Pa",           "bond_failures"};
   double peak = 0.0;
   size_t peak_row = 0;
+  bool peak_reached = false;
   for (long k = 0; k < kMaxSteps; ++k) {
     const double v = sign * v0 * smoothRamp(rig.time() + 0.5 * rig.dt(), t_ramp);
     Vec3 vel{0.0, 0.0, 0.0};
@@ -194,10 +207,15 @@ LabResult uniaxialTest(const Config& c, int axis, bool compression, const LabSet
       peak_row = curve.rows.size() - 1;
     }
     const double strain = sign * ua / length0;
-    if (strain >= eps_stop) break;
-    if (!s.elastic_only && strain > 0.2 * eps_ref && sign * stress < 0.5 * peak &&
-        curve.rows.size() > peak_row + 20)
+    if (strain >= eps_stop) break;  // no peak within 8 estimates: strength not reached
+    // Past the peak: half the load gone, or 1.5 times its strain with a tenth
+    // gone (the residual plateau of a broken specimen says nothing more).
+    const double at_peak = sign * curve.rows[peak_row][2];
+    if (!s.elastic_only && strain > 0.2 * eps_ref && curve.rows.size() > peak_row + 20 &&
+        (sign * stress < 0.5 * peak || (strain > 1.5 * at_peak && sign * stress < 0.9 * peak))) {
+      peak_reached = true;
       break;
+    }
   }
   // Elastic constants: the loading branch between 10 % and 50 % of the peak
   // (30 % to 95 % of the largest stress when only the elastic part is run),
@@ -222,7 +240,10 @@ LabResult uniaxialTest(const Config& c, int axis, bool compression, const LabSet
   res.add("poisson_ratio", -slope(eg, el));
   res.add("poisson_ratio_bulk", bulk.poisson[axis][lat]);
   if (!s.elastic_only) {
+    // The largest stress; peak_reached 0: the load was still rising at the
+    // strain limit, so the strength is at least this.
     res.add("strength", peak);
+    res.add("peak_reached", peak_reached ? 1.0 : 0.0);
     res.add("strain_at_peak", curve.rows.empty() ? 0.0 : sign * curve.rows[peak_row][3]);
   }
   res.add("strain_rate", rate);
@@ -239,13 +260,29 @@ LabResult bendingTest(const Config& c, const LabSettings& s) {
   LabRig rig(c, nx, ny, nz);
   const ModelParameters& m = rig.model();
   const auto site = sites(rig);
-  const std::vector<int> sup1 = box(site, {1, -kAll, 0}, {1, kAll, 0});
-  const std::vector<int> sup2 = box(site, {nx - 2, -kAll, 0}, {nx - 2, kAll, 0});
-  const std::vector<int> load = box(site, {nx / 2 - 1, -kAll, nz - 1}, {nx / 2, kAll, nz - 1});
+  const double d = c.ice.diameter;
+  // Supports and nose are lines across the width at one x each: a column of
+  // the lattice zigzags over D/2 (odd rows are offset), and two support
+  // lines D/2 apart would hold the beam's rotation there (nearly a clamp:
+  // 2.4 times the simply supported stiffness on the demo's beam).
+  const ParticleStore& st = rig.state();
+  auto line = [&](int layer, double x) {
+    std::vector<int> out;
+    for (int i = 0; i < rig.count(); ++i)
+      if (site[static_cast<size_t>(i)][2] == layer &&
+          std::fabs(st.x0[static_cast<size_t>(i)] - x) < 0.25 * d)
+        out.push_back(i);
+    return out;
+  };
+  double xmin = 1e300;
+  for (int i = 0; i < rig.count(); ++i)
+    if (site[static_cast<size_t>(i)][2] == 0) xmin = std::min(xmin, st.x0[static_cast<size_t>(i)]);
+  const double x1 = xmin + d, x2 = xmin + (nx - 2) * d;
+  const std::vector<int> sup1 = line(0, x1), sup2 = line(0, x2),
+                         load = line(nz - 1, 0.5 * (x1 + x2));
   // Rollers: the supports and the loading nose hold z only.
   const int g1 = rig.addGrip(sup1, kGripZ), g2 = rig.addGrip(sup2, kGripZ);
   const int gl = rig.addGrip(load, kGripZ);
-  const double d = c.ice.diameter;
   const double span = rig.meanPosition(sup2, 0, true) - rig.meanPosition(sup1, 0, true);
   const double b = ny * spacing(1, d), h = nz * spacing(2, d);
   const double inom = b * h * h * h / 12.0;
@@ -261,23 +298,33 @@ LabResult bendingTest(const Config& c, const LabSettings& s) {
 
   LabCurve curve;
   curve.name = "bending";
-  curve.columns = {"time_s", "deflection_m", "load_N", "flexural_stress_Pa", "bond_failures"};
+  curve.columns = {"time_s",        "deflection_m", "load_N",    "flexural_stress_Pa",
+                   "bond_failures", "nose_load_N",  "reaction_N"};
+  bool peak_reached = false;
   double peak = 0.0;
   size_t peak_row = 0;
   for (long k = 0; k < kMaxSteps; ++k) {
     rig.setGripVelocity(gl, {0.0, 0.0, -v0 * smoothRamp(rig.time() + 0.5 * rig.dt(), period)});
     rig.step();
     if ((k + 1) % every != 0) continue;
-    const double f = 0.5 * (rig.gripForce(gl).z - rig.gripForce(g1).z - rig.gripForce(g2).z);
+    const double nose = rig.gripForce(gl).z;
+    const double reaction = -rig.gripForce(g1).z - rig.gripForce(g2).z;
+    const double f = 0.5 * (nose + reaction);
     const double defl = -rig.gripDisplacement(gl).z;
     const double stress = 1.5 * f * span / (b * h * h);
-    curve.rows.push_back({rig.time(), defl, f, stress, static_cast<double>(rig.failures())});
+    curve.rows.push_back(
+        {rig.time(), defl, f, stress, static_cast<double>(rig.failures()), nose, reaction});
     if (f > peak) {
       peak = f;
       peak_row = curve.rows.size() - 1;
     }
     if (defl > 8.0 * defl_ref) break;
-    if (defl > 0.2 * defl_ref && f < 0.5 * peak && curve.rows.size() > peak_row + 20) break;
+    const double at_peak = curve.rows[peak_row][1];
+    if (defl > 0.2 * defl_ref && curve.rows.size() > peak_row + 20 &&
+        (f < 0.5 * peak || (defl > 1.5 * at_peak && f < 0.9 * peak))) {
+      peak_reached = true;
+      break;
+    }
   }
   std::vector<double> xs, ys;
   for (size_t k = 0; k <= peak_row && k < curve.rows.size(); ++k) {
@@ -292,6 +339,7 @@ LabResult bendingTest(const Config& c, const LabSettings& s) {
   res.add("thickness", h);
   res.add("flexural_strength", 1.5 * peak * span / (b * h * h));
   res.add("peak_load", peak);
+  res.add("peak_reached", peak_reached ? 1.0 : 0.0);
   res.add("deflection_at_peak", curve.rows.empty() ? 0.0 : curve.rows[peak_row][1]);
   res.add("flexural_modulus", slope(xs, ys) * span * span * span / (48.0 * inom));
   res.add("bending_modulus_homogenised", e_bend);
@@ -322,14 +370,18 @@ LabResult cantileverTest(const Config& c, const LabSettings& s) {
   const double inom = b * h * h * h / 12.0;
   const BarStiffness bar = barStiffness(m, 0, ny, nz, false);
   const BulkModuli bulk = bulkModuli(m);
-  const double ei = bar.bending[1], g = bulk.shear[1];
+  // A load along -z hogs the beam: its lower side is compressed.
+  const double ei = bar.hogging[1], g = bulk.shear[1];
   const double omega1 =
       1.875104 * 1.875104 * std::sqrt(ei / (bulk.density * area)) / (length * length);
   const double period = 2.0 * M_PI / omega1;
   // Small: the root's bending stress 2 % of the bond strength.
   const double load = 0.02 * c.bond.tensile_strength * inom / (length * 0.5 * h);
-  const double t_ramp = 6.0 * period / s.rate_scale, t_end = t_ramp + 3.0 * period;
-  const double t_mean = t_end - 2.0 * period;
+  // A smooth ramp over 3 periods leaves a few % of the static deflection
+  // oscillating at the first mode; the mean over its last period (after one
+  // more at the full load) removes it.
+  const double t_ramp = 3.0 * period / s.rate_scale, t_end = t_ramp + 2.0 * period;
+  const double t_mean = t_end - period;
   const long every = std::max(1L, static_cast<long>(period / rig.dt() / 100.0));
   rig.setLoad(tip, {0.0, 0.0, 0.0});
 
@@ -407,7 +459,8 @@ PulseRun pulse(const Config& c, int nx, int ny, int nz, int comp, double theory_
     const double t = rig.time() + 0.5 * rig.dt();
     const double sn = t < tau ? std::sin(M_PI * t / tau) : 0.0;
     Vec3 v{0.0, 0.0, 0.0};
-    (comp == 0 ? v.x : v.y) = amp * sn * sn;
+    // A pull (tension: the lattice's open modulus), or a shear along +y.
+    (comp == 0 ? v.x : v.y) = (comp == 0 ? -1.0 : 1.0) * amp * sn * sn;
     rig.setGripVelocity(gf, v);
     rig.step();
     double mean[2] = {0.0, 0.0};

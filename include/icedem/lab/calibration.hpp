@@ -40,8 +40,11 @@ struct CalibrationResult {
 /// Fits the micro-parameters: the stiffness from one elastic tension run
 /// (E_eff is proportional to it), the strengths by a least-squares fit
 /// (Eigen) of the measured local-global relation, Newton-refined with lab
-/// runs at each estimate until the misfit is below `tolerance`.
+/// runs at each estimate until every strength is within `tolerance`
+/// (relative) of its target. The tolerance is tight because the relation
+/// can be flat: on the demo's lattice a 30 % higher cohesion raises the
+/// compressive strength by 8 %, so 0.2 % there is 0.8 % of cohesion.
 CalibrationResult calibrate(const Config& c, const CalibrationTargets& t, const LabSettings& s,
-                            double tolerance = 0.01, int max_iterations = 4);
+                            double tolerance = 0.002, int max_iterations = 6);
 
 }  // namespace icedem

@@ -29,13 +29,17 @@ BulkModuli bulkModuli(const ModelParameters& m);
 /// for x, columns x layers for y, columns x rows for z), free lateral
 /// surfaces, periodic along the axis.
 struct BarStiffness {
-  double youngs;      ///< axial force over the nominal area per unit strain [Pa]
-  double area;        ///< nominal area: n1 n2 elements of D^3 / sqrt(2) per period [m^2]
-  double bending[2];  ///< EI for deflection along the first and second lateral axis [N m^2]
+  double youngs;  ///< axial force over the nominal area per unit strain [Pa]
+  double area;    ///< nominal area: n1 n2 elements of D^3 / sqrt(2) per period [m^2]
+  /// EI for deflection along the first and second lateral axis under a
+  /// positive curvature (u_t = kappa s^2 / 2, kappa > 0: the side of larger
+  /// t in compression, contacts closed there) [N m^2].
+  double bending[2];
+  double hogging[2];  ///< the same under a negative curvature [N m^2]
 };
 
 /// `compression` closes the contacts of the pairs that shorten (found
-/// iteratively; the bending stiffnesses are those of the open lattice).
+/// iteratively; the bending stiffnesses always close the compressed side's).
 BarStiffness barStiffness(const ModelParameters& m, int axis, int n1, int n2, bool compression);
 
 /// The lattice volume of one element, D^3 / sqrt(2) [m^3] (physics.md §1:

@@ -21,7 +21,7 @@ struct LabSettings {
   /// elastic constants only, no strength).
   bool elastic_only = false;
   /// Cross-section of the uniaxial specimens, lattice sites across (rows or
-  /// columns) and, for in-plane axes, layers (0: the case's).
+  /// columns) and, for the tension strips, layers (0: the case's).
   int width_sites = 6;
   int layers = 0;
   /// Sites along the loading axis of the uniaxial specimens.
@@ -40,6 +40,9 @@ struct LabResult {
 
 /// Uniaxial tension or compression along axis 0 (x), 1 (y) or 2 (z)
 /// between frictionless platens (the loaded faces move along the axis only).
+/// Tension: a strip of the sheet (its layers, width_sites across,
+/// length_sites long; along z a 6 x 6 column of 18 layers). Compression: a
+/// prism of width_sites rows square, 2.5 times as long (no buckling).
 LabResult uniaxialTest(const Config& c, int axis, bool compression, const LabSettings& s);
 /// Three-point bending of a beam of the ice thickness along x.
 LabResult bendingTest(const Config& c, const LabSettings& s);
