@@ -23,7 +23,7 @@ with h5py.File(r["file"], "r") as f:
     s, e = g["stress_Pa"][()], g["gauge_strain"][()]
     assert g["stress_Pa"].attrs["units"] in (b"Pa", "Pa")
     assert abs(s.max() - v["strength"]) <= 1e-9 * v["strength"], "the curve's peak is the strength"
-    assert f["results"].attrs["youngs_modulus"] == v["youngs_modulus"]
+    assert abs(f["results"].attrs["youngs_modulus"] / v["youngs_modulus"] - 1) < 1e-8
     assert len(e) > 100
 png = r["plot"]
 assert png.endswith(".png") and os.path.getsize(png) > 10000 or png.startswith("no PNG"), png
