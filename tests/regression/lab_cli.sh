@@ -36,8 +36,10 @@ expect_refusal() {  # $1: text the one line must hold, then the command's argume
   local rc=$?
   set -e
   [ "$rc" -eq 2 ] || { echo "exit $rc, expected 2: $*"; cat "$out/refused.err"; exit 1; }
-  [ "$(wc -l < "$out/refused.err")" -eq 1 ] || { echo "not one line: $*"; cat "$out/refused.err"; exit 1; }
-  grep -q -- "$want" "$out/refused.err" || { echo "no '$want': $(cat "$out/refused.err")"; exit 1; }
+  # One error line (the machine may add its own noise to stderr: count ours).
+  [ "$(grep -c 'icedem: error' "$out/refused.err")" -eq 1 ] ||
+    { echo "not one error line: $*"; cat "$out/refused.err"; exit 1; }
+  grep 'icedem: error' "$out/refused.err" | grep -q -- "$want" || { echo "no '$want': $(cat "$out/refused.err")"; exit 1; }
 }
 expect_refusal "specimen = shear" lab shear "$case_file" --out "$out"
 expect_refusal "axis = w" lab tension "$case_file" --axis w --out "$out"

@@ -1,7 +1,8 @@
 #pragma once
 /// \file lab_command.hpp
-/// `icedem lab` and `icedem calibrate` (docs/calibration.md). One process
-/// runs them (a specimen is small); under mpirun rank 0 alone works.
+/// `icedem lab` and `icedem calibrate` (docs/calibration.md). A specimen is
+/// small and runs in one process; under mpirun every rank runs the same
+/// specimen and rank 0 alone prints and writes.
 #include <string>
 #include <vector>
 
