@@ -6,8 +6,8 @@
   end (the tiny sheet breaks ~280 bonds against the pile); the pile drawn
   in every frame; the speed colouring and the contact-force colouring run;
 - a folder without snapshots: exit 2, one line naming the fix.
-The paraview backend is checked only where pvpython and xvfb-run exist
-(exit 77, skipped, otherwise: ParaView is not installed by install-deps)."""
+The paraview backend is checked only where pvpython and Xvfb exist (exit
+77, skipped, otherwise: ParaView is not installed by install-deps)."""
 import argparse
 import os
 import shutil
@@ -54,8 +54,8 @@ def main():
     ap.add_argument("--python", default=sys.executable)
     ap.add_argument("--backend", default="matplotlib")
     a = ap.parse_args()
-    if a.backend == "paraview" and not (shutil.which("pvpython") and shutil.which("xvfb-run")):
-        print("SKIPPED: ParaView (pvpython) or xvfb-run not installed")
+    if a.backend == "paraview" and not (shutil.which("pvpython") and shutil.which("Xvfb")):
+        print("SKIPPED: ParaView (pvpython) or Xvfb not installed")
         sys.exit(77)
     shutil.rmtree(a.work, ignore_errors=True)
     out = os.path.join(a.work, "tiny")

@@ -12,12 +12,13 @@ from . import matplotlib_frames
 from .colour_scale import colour_range
 from .movie import movie_format, write_movie
 from .run_data import FIELDS, RenderError, choose, load_run
+from .virtual_display import available as xvfb_available, virtual_display
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def paraview_available():
-    return shutil.which("pvpython") is not None and shutil.which("xvfb-run") is not None
+    return shutil.which("pvpython") is not None and xvfb_available()
 
 
 def parse(argv):
@@ -31,7 +32,7 @@ def parse(argv):
                     help="a movie of every snapshot: mp4 where ffmpeg exists, else gif (auto)")
     ap.add_argument("--fps", type=float, default=10.0, help="movie frames per second (default 10)")
     ap.add_argument("--backend", choices=("auto", "paraview", "matplotlib"), default="auto",
-                    help="auto: ParaView where pvpython and xvfb-run exist, else matplotlib")
+                    help="auto: ParaView where pvpython and Xvfb exist, else matplotlib")
     ap.add_argument("--out", help="output folder (default RUN_DIR/render)")
     return ap.parse_args(argv)
 
@@ -41,7 +42,7 @@ def frame_title(run, snap, field):
 
 
 def render_paraview(run, jobs, field, vrange, box):
-    """jobs: [(snapshot, png)] rendered by one pvpython under xvfb-run."""
+    """jobs: [(snapshot, png)] rendered by one pvpython on a private Xvfb."""
     size = (1200, max(400, int(1200 * (box[3] - box[2]) / (box[1] - box[0])) + 120))
     spec = {"xdmf": os.path.join(run.folder, "snapshots.xdmf"), "field": field,
             "array": FIELDS[field][0], "label": FIELDS[field][1], "range": list(vrange),
@@ -52,8 +53,9 @@ def render_paraview(run, jobs, field, vrange, box):
     with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
         json.dump(spec, f)
     try:
-        p = subprocess.run(["xvfb-run", "-a", "pvpython", os.path.join(HERE, "paraview_frames.py"),
-                            f.name], capture_output=True, text=True)
+        with virtual_display(*size) as env:
+            p = subprocess.run(["pvpython", os.path.join(HERE, "paraview_frames.py"), f.name],
+                               capture_output=True, text=True, env=env)
     finally:
         os.unlink(f.name)
     missing = [png for _, png in jobs if not os.path.exists(png)]
@@ -82,7 +84,7 @@ def main(argv=None):
         if backend == "auto":
             backend = "paraview" if paraview_available() else "matplotlib"
         elif backend == "paraview" and not paraview_available():
-            raise RenderError("--backend paraview: pvpython and xvfb-run are needed "
+            raise RenderError("--backend paraview: pvpython and Xvfb are needed "
                               "(apt-get install paraview xvfb); --backend matplotlib needs neither")
     except RenderError as e:
         print(f"icedem-render: error: {e}", file=sys.stderr)

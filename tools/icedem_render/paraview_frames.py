@@ -1,6 +1,7 @@
-"""Run by pvpython (under xvfb-run: Debian's pvpython crashes with
---force-offscreen-rendering), never imported by icedem-render itself:
-  xvfb-run -a pvpython paraview_frames.py JOB.json
+"""Run by pvpython on an X server of its own (virtual_display.py: Debian's
+pvpython crashes with --force-offscreen-rendering), never imported by
+icedem-render itself:
+  DISPLAY=... XAUTHORITY=... pvpython paraview_frames.py JOB.json
 JOB.json (written by icedem-render) names the XDMF index (an absolute path:
 pvpython aborts on a bare "snapshots.xdmf" opened from inside the run
 folder), the colouring, its range, the pile and one entry per frame (time,
