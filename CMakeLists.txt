@@ -27,6 +27,7 @@ if(NOT HDF5_IS_PARALLEL)
 endif()
 find_package(toml11 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # icedem info --json
 find_package(OpenMP COMPONENTS CXX)
 # Eigen3: the small dense eigenproblems of the damped stability bound
 # (src/damped_stability.cpp). METIS is found and reported; the slab
@@ -74,7 +75,7 @@ add_library(icedem_core STATIC ${ICEDEM_SOURCES})
 target_include_directories(icedem_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_include_directories(icedem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(icedem_core PUBLIC MPI::MPI_CXX ${HDF5_C_LIBRARIES} toml11::toml11)
-target_link_libraries(icedem_core PRIVATE Eigen3::Eigen)
+target_link_libraries(icedem_core PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(icedem_core PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS})
 target_compile_definitions(icedem_core PUBLIC ICEDEM_VERSION="${PROJECT_VERSION}")
 if(OpenMP_CXX_FOUND)

@@ -13,12 +13,21 @@
 #include <map>
 #include <sstream>
 #include <toml.hpp>
+#include <type_traits>
+#include <variant>
 
 #include "icedem/number_text.hpp"
 
 namespace icedem {
 namespace {
 
+/// The field a key binds, as a pointer of the field's own type: a key's
+/// kind is its field's type, so the compiler checks the binding (no type
+/// column to disagree with the field).
+using FieldPtr =
+    std::variant<double*, int*, std::int64_t*, bool*, std::string*, FailureModel*, BackendKind*>;
+
+/// The kinds of FieldPtr, in its order (kindOf).
 enum class Kind { Real, Int, Int64, Bool, String, Model, Backend };
 
 /// Range rules for numbers.
@@ -35,230 +44,229 @@ enum class Rule {
 struct KeyDesc {
   const char* section;
   const char* key;
-  Kind kind;
   Rule rule;
   const char* noun;     ///< "a length", used in error messages
   const char* unit;     ///< SI unit symbol, "" for dimensionless
   const char* meaning;  ///< one line, for the documented defaults
   const char* source;   ///< source or reason of the default
-  void* (*field)(Config&);
+  FieldPtr (*field)(Config&);
 };
 
-#define ICEDEM_FIELD(expr) [](Config& c) -> void* { return &(c.expr); }
+#define ICEDEM_FIELD(expr) [](Config& c) -> FieldPtr { return &(c.expr); }
 
 // clang-format off
 const KeyDesc kKeys[] = {
   // [case]
-  {"case", "name", Kind::String, Rule::NonEmpty, "a name", "",
+  {"case", "name", Rule::NonEmpty, "a name", "",
    "case name, written into the outputs", "label only", ICEDEM_FIELD(case_.name)},
-  {"case", "description", Kind::String, Rule::Any, "a text", "",
+  {"case", "description", Rule::Any, "a text", "",
    "free text describing the case", "label only", ICEDEM_FIELD(case_.description)},
   // [ice]
-  {"ice", "length", Kind::Real, Rule::Positive, "a length", "m",
+  {"ice", "length", Rule::Positive, "a length", "m",
    "sheet length L along x (the drift direction); needs L >= V t_end + 2 Dp",
    "Bohai JZ9-3, paper Table 1 (physics.md 8)", ICEDEM_FIELD(ice.length)},
-  {"ice", "width", Kind::Real, Rule::Positive, "a length", "m",
+  {"ice", "width", Rule::Positive, "a length", "m",
    "sheet width W along y", "Bohai JZ9-3, paper Table 1 (physics.md 8)", ICEDEM_FIELD(ice.width)},
-  {"ice", "thickness", Kind::Real, Rule::Positive, "a length", "m",
+  {"ice", "thickness", Rule::Positive, "a length", "m",
    "ice thickness H (number of HCP layers follows from H and D)",
    "Bohai JZ9-3, paper Table 1 (physics.md 8)", ICEDEM_FIELD(ice.thickness)},
-  {"ice", "element_diameter", Kind::Real, Rule::Positive, "a length", "m",
+  {"ice", "element_diameter", Rule::Positive, "a length", "m",
    "diameter D of the equal spherical elements (HCP lattice spacing)",
    "Bohai JZ9-3, paper Table 1 (physics.md 1)", ICEDEM_FIELD(ice.diameter)},
-  {"ice", "density", Kind::Real, Rule::Positive, "a density", "kg/m^3",
+  {"ice", "density", Rule::Positive, "a density", "kg/m^3",
    "sea ice density", "paper, physics.md 6", ICEDEM_FIELD(ice.density)},
-  {"ice", "youngs_modulus", Kind::Real, Rule::NonNeg, "a modulus", "Pa",
+  {"ice", "youngs_modulus", Rule::NonNeg, "a modulus", "Pa",
    "sea ice Young's modulus E; 0: derived from normal_stiffness, E = 2 kn / (pi r) (eq. 6). "
    "Give exactly one of youngs_modulus and normal_stiffness",
    "no default: the case gives E or kn (physics.md 2)", ICEDEM_FIELD(ice.youngs_modulus)},
-  {"ice", "normal_stiffness", Kind::Real, Rule::NonNeg, "a stiffness", "N/m",
+  {"ice", "normal_stiffness", Rule::NonNeg, "a stiffness", "N/m",
    "element contact normal stiffness kn; 0: derived from youngs_modulus, kn = pi E r / 2 (eq. 6)",
    "no default: the case gives E or kn; Bohai 1.72e7 N/m (Table 1)",
    ICEDEM_FIELD(ice.normal_stiffness)},
-  {"ice", "shear_stiffness_ratio", Kind::Real, Rule::Positive, "a ratio", "",
+  {"ice", "shear_stiffness_ratio", Rule::Positive, "a ratio", "",
    "alpha = Ks / Kn for contacts (and so ks_b / kn_b for bonds)",
    "Long et al., physics.md 3; Bohai ks / kn = 1.72e6 / 1.72e7 (Table 1)",
    ICEDEM_FIELD(ice.shear_stiffness_ratio)},
-  {"ice", "shear_damping_ratio", Kind::Real, Rule::NonNeg, "a ratio", "",
+  {"ice", "shear_damping_ratio", Rule::NonNeg, "a ratio", "",
    "beta = Cs / Cn for contacts and bonds", "Long et al., physics.md 3",
    ICEDEM_FIELD(ice.shear_damping_ratio)},
-  {"ice", "poisson_ratio", Kind::Real, Rule::Poisson, "a Poisson ratio", "",
+  {"ice", "poisson_ratio", Rule::Poisson, "a Poisson ratio", "",
    "nu of sea ice, used by the time step (eq. 4)", "not in the paper: physics.md 2",
    ICEDEM_FIELD(ice.poisson_ratio)},
-  {"ice", "restitution", Kind::Real, Rule::Unit01, "a restitution coefficient", "",
+  {"ice", "restitution", Rule::Unit01, "a restitution coefficient", "",
    "restitution e that a normal impact of two elements measures (compression-only contact); "
    "gives the contact's damping ratio zeta_n",
    "not in the paper: physics.md 3", ICEDEM_FIELD(ice.restitution)},
-  {"ice", "friction", Kind::Real, Rule::NonNeg, "a friction coefficient", "",
+  {"ice", "friction", Rule::NonNeg, "a friction coefficient", "",
    "Coulomb friction mu between elements (eq. 8)", "not in the paper: physics.md 3",
    ICEDEM_FIELD(ice.friction)},
-  {"ice", "speed", Kind::Real, Rule::Positive, "a speed", "m/s",
+  {"ice", "speed", Rule::Positive, "a speed", "m/s",
    "far-field ice drift speed V along +x, prescribed on the boundary rows",
    "Bohai JZ9-3, paper Table 1 (physics.md 8)", ICEDEM_FIELD(ice.speed)},
-  {"ice", "ramp_time", Kind::Real, Rule::NonNeg, "a duration", "s",
+  {"ice", "ramp_time", Rule::NonNeg, "a duration", "s",
    "linear ramp of V from rest; 0: V from the start", "not in the paper: physics.md 7",
    ICEDEM_FIELD(ice.ramp_time)},
-  {"ice", "current_speed", Kind::Real, Rule::Any, "a speed", "m/s",
+  {"ice", "current_speed", Rule::Any, "a speed", "m/s",
    "water current uw along x seen by the drag; < 0: follows the ice speed V(t)",
    "physics.md 6", ICEDEM_FIELD(ice.current_speed)},
-  {"ice", "boundary_rows", Kind::Int, Rule::AtLeast1, "a number of rows", "",
+  {"ice", "boundary_rows", Rule::AtLeast1, "a number of rows", "",
    "rows of boundary elements on the x-, y+ and y- sides", "not in the paper: physics.md 7",
    ICEDEM_FIELD(ice.boundary_rows)},
-  {"ice", "layers", Kind::Int, Rule::NonNeg, "a number of layers", "",
+  {"ice", "layers", Rule::NonNeg, "a number of layers", "",
    "HCP layers of the sheet; 0: the count whose lattice thickness layers D sqrt(2/3) is nearest "
    "H (icedem info reports the thickness the sheet has)",
    "physics.md 1", ICEDEM_FIELD(ice.layers)},
-  {"ice", "compressive_strength", Kind::Real, Rule::Positive, "a strength", "Pa",
+  {"ice", "compressive_strength", Rule::Positive, "a strength", "Pa",
    "uniaxial compressive strength, reported for comparison with ISO 19906 (not used by the laws)",
    "Bohai JZ9-3, paper Table 1", ICEDEM_FIELD(ice.compressive_strength)},
   // [bond]
-  {"bond", "model", Kind::Model, Rule::Any, "a failure model", "",
+  {"bond", "model", Rule::Any, "a failure model", "",
    "bond failure model: \"hybrid\" (fracture energy, eqs. 14-18) or \"mohr_coulomb\" (eq. 13)",
    "the paper's proposed model, physics.md 5", ICEDEM_FIELD(bond.model)},
-  {"bond", "radius_multiplier", Kind::Real, Rule::Positive, "a ratio", "",
+  {"bond", "radius_multiplier", Rule::Positive, "a ratio", "",
    "lambda: bond disc radius Rb = lambda r", "Potyondy & Cundall, physics.md 4",
    ICEDEM_FIELD(bond.radius_multiplier)},
-  {"bond", "tensile_strength", Kind::Real, Rule::Positive, "a strength", "Pa",
+  {"bond", "tensile_strength", Rule::Positive, "a strength", "Pa",
    "bond tensile strength sigma_t", "Bohai JZ9-3, paper Table 1 (physics.md 5.1)",
    ICEDEM_FIELD(bond.tensile_strength)},
-  {"bond", "cohesion", Kind::Real, Rule::Positive, "a strength", "Pa",
+  {"bond", "cohesion", Rule::Positive, "a strength", "Pa",
    "bond cohesion c, shear strength tau_s = c + mu_b sigma_c",
    "Bohai JZ9-3, paper Table 1 (physics.md 5.1)", ICEDEM_FIELD(bond.cohesion)},
-  {"bond", "friction", Kind::Real, Rule::NonNeg, "a friction coefficient", "",
+  {"bond", "friction", Rule::NonNeg, "a friction coefficient", "",
    "bond internal friction mu_b = tan(phi)", "Bohai JZ9-3, paper Table 1 (physics.md 5.1)",
    ICEDEM_FIELD(bond.friction)},
-  {"bond", "gic", Kind::Real, Rule::NonNeg, "a fracture energy", "J/m^2",
+  {"bond", "gic", Rule::NonNeg, "a fracture energy", "J/m^2",
    "mode I critical energy GIc (hybrid); 0: 3x the snap-back bound sigma_t^2 / (2 kn_b), "
    "i.e. delta_f = 3 delta_0; an explicit value must exceed the bound",
    "not in the paper: physics.md 5.2", ICEDEM_FIELD(bond.gic)},
-  {"bond", "giic", Kind::Real, Rule::NonNeg, "a fracture energy", "J/m^2",
+  {"bond", "giic", Rule::NonNeg, "a fracture energy", "J/m^2",
    "mode II critical energy GIIc (hybrid); 0: 3x the snap-back bound c^2 / (2 ks_b); "
    "an explicit value must exceed the bound",
    "not in the paper: physics.md 5.2", ICEDEM_FIELD(bond.giic)},
-  {"bond", "bk_exponent", Kind::Real, Rule::Positive, "an exponent", "",
+  {"bond", "bk_exponent", Rule::Positive, "an exponent", "",
    "Benzeggagh-Kenane exponent eta of the mixed-mode energy (eq. 18)", "paper eq. 18",
    ICEDEM_FIELD(bond.bk_exponent)},
-  {"bond", "damping_ratio", Kind::Real, Rule::NonNeg, "a damping ratio", "",
+  {"bond", "damping_ratio", Rule::NonNeg, "a damping ratio", "",
    "bond dashpots as a fraction of the pair's critical damping 2 sqrt(m_ij Kn) (shear: times "
    "ice.shear_damping_ratio); independent of the contact restitution",
    "not in the paper: small material damping, physics.md 4", ICEDEM_FIELD(bond.damping_ratio)},
-  {"bond", "min_softening_ratio", Kind::Real, Rule::Positive, "a ratio", "",
+  {"bond", "min_softening_ratio", Rule::Positive, "a ratio", "",
    "hybrid: floor on delta_f / delta_0 at damage initiation (> 1), so every bond softens "
    "before it fails; the energy Gc applies wherever it gives more",
    "numerical safeguard: physics.md 5.2", ICEDEM_FIELD(bond.min_softening_ratio)},
   // [water]
-  {"water", "density", Kind::Real, Rule::Positive, "a density", "kg/m^3",
+  {"water", "density", Rule::Positive, "a density", "kg/m^3",
    "sea water density", "paper, physics.md 6", ICEDEM_FIELD(water.density)},
-  {"water", "gravity", Kind::Real, Rule::Positive, "an acceleration", "m/s^2",
+  {"water", "gravity", Rule::Positive, "an acceleration", "m/s^2",
    "gravitational acceleration g", "physics.md 6", ICEDEM_FIELD(water.gravity)},
-  {"water", "drag_coefficient", Kind::Real, Rule::NonNeg, "a drag coefficient", "",
+  {"water", "drag_coefficient", Rule::NonNeg, "a drag coefficient", "",
    "Cd of the water drag on each element (eq. 2)", "paper Table 1 (physics.md 6)",
    ICEDEM_FIELD(water.drag)},
-  {"water", "drag_moment_coefficient", Kind::Real, Rule::NonNeg, "a drag coefficient", "",
+  {"water", "drag_moment_coefficient", Rule::NonNeg, "a drag coefficient", "",
    "Cd_M of the water drag moment on each element (eq. 2, with r^3)",
    "paper Table 1 (physics.md 6)", ICEDEM_FIELD(water.drag_moment)},
-  {"water", "level", Kind::Real, Rule::Any, "a height", "m",
+  {"water", "level", Rule::Any, "a height", "m",
    "water level z; the sheet floats at hydrostatic equilibrium about it", "physics.md 1",
    ICEDEM_FIELD(water.level)},
   // [pile]
-  {"pile", "diameter", Kind::Real, Rule::Positive, "a length", "m",
+  {"pile", "diameter", Rule::Positive, "a length", "m",
    "pile diameter Dp at the waterline", "Bohai leg not given: 1.0 m assumption, physics.md 8",
    ICEDEM_FIELD(pile.diameter)},
-  {"pile", "gap", Kind::Real, Rule::Any, "a length", "m",
+  {"pile", "gap", Rule::Any, "a length", "m",
    "gap between the sheet's x+ edge and the pile surface at t = 0; < 0: one element diameter",
    "not in the paper: physics.md 7", ICEDEM_FIELD(pile.gap)},
-  {"pile", "y", Kind::Real, Rule::Any, "a position", "m",
+  {"pile", "y", Rule::Any, "a position", "m",
    "pile axis position in y; < 0: centred on the sheet", "not in the paper: physics.md 7",
    ICEDEM_FIELD(pile.y)},
-  {"pile", "fixed", Kind::Bool, Rule::Any, "a boolean", "",
+  {"pile", "fixed", Rule::Any, "a boolean", "",
    "rigid, immobile pile; false: 3-DOF oscillator x, y, theta_z (eq. 3)",
    "Bohai leg: rigid and fixed, physics.md 8", ICEDEM_FIELD(pile.fixed)},
-  {"pile", "mass", Kind::Real, Rule::NonNeg, "a mass", "kg",
+  {"pile", "mass", Rule::NonNeg, "a mass", "kg",
    "pile modal mass mp (required > 0 unless fixed)", "wind turbine 7.69e5 kg, paper Table 2",
    ICEDEM_FIELD(pile.mass)},
-  {"pile", "stiffness", Kind::Real, Rule::NonNeg, "a stiffness", "N/m",
+  {"pile", "stiffness", Rule::NonNeg, "a stiffness", "N/m",
    "pile stiffness k (required > 0 unless fixed)", "wind turbine 2.42e6 N/m, paper Table 2",
    ICEDEM_FIELD(pile.stiffness)},
-  {"pile", "damping_ratio", Kind::Real, Rule::NonNeg, "a damping ratio", "",
+  {"pile", "damping_ratio", Rule::NonNeg, "a damping ratio", "",
    "pile damping ratio zeta, c = 2 zeta sqrt(k mp)", "wind turbine 0.15, paper Table 2",
    ICEDEM_FIELD(pile.damping_ratio)},
-  {"pile", "natural_frequency_hz", Kind::Real, Rule::NonNeg, "a frequency", "Hz",
+  {"pile", "natural_frequency_hz", Rule::NonNeg, "a frequency", "Hz",
    "stated natural frequency, checked against sqrt(k/mp)/(2 pi) within 2 %; 0: not stated",
    "physics.md 8 (the paper's 1.77 \"Hz\" is 1.774 rad/s = 0.282 Hz)",
    ICEDEM_FIELD(pile.natural_frequency_hz)},
-  {"pile", "inertia", Kind::Real, Rule::NonNeg, "a moment of inertia", "kg m^2",
+  {"pile", "inertia", Rule::NonNeg, "a moment of inertia", "kg m^2",
    "pile moment of inertia Iz about its axis; 0: mp Rp^2 / 2", "physics.md 8",
    ICEDEM_FIELD(pile.inertia)},
-  {"pile", "rotational_stiffness", Kind::Real, Rule::NonNeg, "a rotational stiffness", "N m/rad",
+  {"pile", "rotational_stiffness", Rule::NonNeg, "a rotational stiffness", "N m/rad",
    "k_theta; 0: Iz k / mp (the translational natural frequency)", "physics.md 8",
    ICEDEM_FIELD(pile.rot_stiffness)},
-  {"pile", "rotational_damping_ratio", Kind::Real, Rule::Any, "a damping ratio", "",
+  {"pile", "rotational_damping_ratio", Rule::Any, "a damping ratio", "",
    "damping ratio of the rotation; < 0: the translational damping_ratio", "physics.md 8",
    ICEDEM_FIELD(pile.rot_damping_ratio)},
-  {"pile", "friction", Kind::Real, Rule::NonNeg, "a friction coefficient", "",
+  {"pile", "friction", Rule::NonNeg, "a friction coefficient", "",
    "ice-structure friction mu_p", "not in the paper: physics.md 8", ICEDEM_FIELD(pile.friction)},
-  {"pile", "restitution", Kind::Real, Rule::Unit01, "a restitution coefficient", "",
+  {"pile", "restitution", Rule::Unit01, "a restitution coefficient", "",
    "restitution of element-pile impacts (damping of the pile contact)",
    "not in the paper: the ice value, physics.md 3", ICEDEM_FIELD(pile.restitution)},
   // [time]
-  {"time", "end_time", Kind::Real, Rule::Positive, "a duration", "s",
+  {"time", "end_time", Rule::Positive, "a duration", "s",
    "simulated time", "a short run; cases set their own", ICEDEM_FIELD(time.end_time)},
-  {"time", "dt", Kind::Real, Rule::NonNeg, "a time step", "s",
+  {"time", "dt", Rule::NonNeg, "a time step", "s",
    "time step; 0: time.stability_safety x the damped critical step (icedem info). Must not "
    "exceed that", "physics.md 2",
    ICEDEM_FIELD(time.dt)},
-  {"time", "gamma", Kind::Real, Rule::Positive, "a safety factor", "",
+  {"time", "gamma", Rule::Positive, "a safety factor", "",
    "gamma of the Rayleigh time step (eq. 4), reported for reference only", "physics.md 2",
    ICEDEM_FIELD(time.gamma)},
-  {"time", "stability_safety", Kind::Real, Rule::Unit01, "a safety factor", "",
+  {"time", "stability_safety", Rule::Unit01, "a safety factor", "",
    "the step is this fraction of the damped critical step of the bonded lattice (and time.dt "
    "may not exceed it)",
    "covers pile contacts and crowded debris beyond the lattice's 12 pairs: physics.md 2",
    ICEDEM_FIELD(time.stability_safety)},
   // [neighbor]
-  {"neighbor", "skin", Kind::Real, Rule::Positive, "a fraction of D", "",
+  {"neighbor", "skin", Rule::Positive, "a fraction of D", "",
    "neighbour-list skin as a fraction of D (cutoff 2r + skin D)", "numerical choice",
    ICEDEM_FIELD(neighbor.skin)},
-  {"neighbor", "rebalance_interval", Kind::Int, Rule::NonNeg, "a number of steps", "",
+  {"neighbor", "rebalance_interval", Rule::NonNeg, "a number of steps", "",
    "steps between load rebalancing of the MPI domains; 0: never", "numerical choice",
    ICEDEM_FIELD(neighbor.rebalance_interval)},
-  {"neighbor", "adaptive_skin", Kind::Bool, Rule::Any, "a boolean", "",
+  {"neighbor", "adaptive_skin", Rule::Any, "a boolean", "",
    "fast particles far from everything outside their neighbour list may move further than "
    "half the skin before a rebuild; results are the same either way, only the rebuilds fewer",
    "numerical choice", ICEDEM_FIELD(neighbor.adaptive_skin)},
   // [output]
-  {"output", "history_interval", Kind::Real, Rule::Positive, "an interval", "s",
+  {"output", "history_interval", Rule::Positive, "an interval", "s",
    "time between history samples (force, pile motion, bond failures)",
    "200 Hz, physics.md 8", ICEDEM_FIELD(output.history_interval)},
-  {"output", "snapshot_interval", Kind::Real, Rule::NonNeg, "an interval", "s",
+  {"output", "snapshot_interval", Rule::NonNeg, "an interval", "s",
    "time between particle snapshots; 0: none", "snapshots are large: off by default",
    ICEDEM_FIELD(output.snapshot_interval)},
-  {"output", "checkpoint_steps", Kind::Int64, Rule::NonNeg, "a number of steps", "",
+  {"output", "checkpoint_steps", Rule::NonNeg, "a number of steps", "",
    "steps between checkpoints; 0: none by steps", "off by default",
    ICEDEM_FIELD(output.checkpoint_steps)},
-  {"output", "checkpoint_minutes", Kind::Real, Rule::NonNeg, "a wall time", "min",
+  {"output", "checkpoint_minutes", Rule::NonNeg, "a wall time", "min",
    "wall-clock minutes between checkpoints; 0: none by time", "off by default",
    ICEDEM_FIELD(output.checkpoint_minutes)},
-  {"output", "checkpoint_keep", Kind::Int, Rule::AtLeast1, "a number of checkpoints", "",
+  {"output", "checkpoint_keep", Rule::AtLeast1, "a number of checkpoints", "",
    "checkpoints kept on disk (older ones deleted)", "the newest and one spare",
    ICEDEM_FIELD(output.checkpoint_keep)},
-  {"output", "checkpoint_at_end", Kind::Bool, Rule::Any, "a boolean", "",
+  {"output", "checkpoint_at_end", Rule::Any, "a boolean", "",
    "a last checkpoint when a run that writes checkpoints reaches its end time (to extend it "
    "later with --end-time); false: none",
    "extending a run is common; the jobs/ templates turn it off",
    ICEDEM_FIELD(output.checkpoint_at_end)},
-  {"output", "progress_seconds", Kind::Real, Rule::Positive, "an interval", "s",
+  {"output", "progress_seconds", Rule::Positive, "an interval", "s",
    "wall-clock seconds between progress lines", "convenience",
    ICEDEM_FIELD(output.progress_seconds)},
   // [run]
-  {"run", "backend", Kind::Backend, Rule::Any, "a backend", "",
+  {"run", "backend", Rule::Any, "a backend", "",
    "compute backend: \"cpu\" or \"cuda\"", "the CPU backend always exists",
    ICEDEM_FIELD(run.backend)},
-  {"run", "cuda_aware_mpi", Kind::Bool, Rule::Any, "a boolean", "",
+  {"run", "cuda_aware_mpi", Rule::Any, "a boolean", "",
    "cuda backend: hand device buffers to MPI for the per-step ghost refresh (needs a "
    "CUDA-aware MPI); false: stage them through pinned host memory",
    "staging works with any MPI", ICEDEM_FIELD(run.cuda_aware_mpi)},
-  {"run", "max_speed_factor", Kind::Real, Rule::Positive, "a ratio", "",
+  {"run", "max_speed_factor", Rule::Positive, "a ratio", "",
    "guard: the run stops (exit 1) when an element moves faster than this times ice.speed (at "
    "least 0.01 m/s), or "
    "any state is not finite (a numerical instability)",
@@ -297,6 +305,21 @@ const KeyDesc* findKey(const std::string& section, const std::string& key) {
   for (const KeyDesc& d : kKeys)
     if (section == d.section && key == d.key) return &d;
   return nullptr;
+}
+
+template <Kind k, class T>
+constexpr bool kindIs =
+    std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(k), FieldPtr>, T*>;
+static_assert(kindIs<Kind::Real, double> && kindIs<Kind::Int, int> &&
+                  kindIs<Kind::Int64, std::int64_t> && kindIs<Kind::Bool, bool> &&
+                  kindIs<Kind::String, std::string> && kindIs<Kind::Model, FailureModel> &&
+                  kindIs<Kind::Backend, BackendKind>,
+              "Kind follows the order of FieldPtr");
+
+/// The kind of a key: the type of the field it binds.
+Kind kindOf(const KeyDesc& d) {
+  static Config scratch;  // only the pointer's type is used
+  return static_cast<Kind>(d.field(scratch).index());
 }
 
 std::size_t levenshtein(const std::string& a, const std::string& b) {
@@ -419,11 +442,6 @@ std::string quoteString(const std::string& s) {
   return out + "\"";
 }
 
-const char* modelName(FailureModel m) {
-  return m == FailureModel::Hybrid ? "hybrid" : "mohr_coulomb";
-}
-const char* backendName(BackendKind b) { return b == BackendKind::Cuda ? "cuda" : "cpu"; }
-
 std::string oneLine(const std::string& s) {
   std::string out;
   bool space = false;
@@ -508,7 +526,8 @@ std::string unitWords(const std::string& u) {
 /// "expected a length > 0 in metres" for a descriptor.
 std::string expectation(const KeyDesc& d) {
   std::string e = "expected ";
-  switch (d.kind) {
+  const Kind kind = kindOf(d);
+  switch (kind) {
     case Kind::Bool:
       return e + "true or false";
     case Kind::Model:
@@ -545,7 +564,7 @@ std::string expectation(const KeyDesc& d) {
       break;
   }
   if (*d.unit) e += " in " + unitWords(d.unit);
-  if (d.kind == Kind::Real && d.rule == Rule::Any) e += " (a finite number)";
+  if (kind == Kind::Real && d.rule == Rule::Any) e += " (a finite number)";
   return e;
 }
 
@@ -571,71 +590,88 @@ bool ruleHolds(Rule r, double x) {
   }
 }
 
-/// Stores one TOML value into the field of d, validating type and range.
+/// Stores one TOML value into the field of d, validating type and range:
+/// one overload per field type.
+template <class V>
+void store(const KeyDesc& d, const V& v, const Origin& o, double* p) {
+  double x;
+  if (v.is_floating()) {
+    x = v.as_floating();
+  } else if (v.is_integer()) {
+    x = static_cast<double>(v.as_integer());
+  } else {
+    fail(d, o, ", got " + typeName(v.type()));
+  }
+  if (!ruleHolds(d.rule, x)) fail(d, o);
+  *p = x;
+}
+
+template <class V>
+std::int64_t integerOf(const KeyDesc& d, const V& v, const Origin& o) {
+  if (!v.is_integer()) fail(d, o, ", got " + typeName(v.type()));
+  const std::int64_t x = v.as_integer();
+  if (!ruleHolds(d.rule, static_cast<double>(x))) fail(d, o);
+  return x;
+}
+
+template <class V>
+void store(const KeyDesc& d, const V& v, const Origin& o, int* p) {
+  const std::int64_t x = integerOf(d, v, o);
+  if (x > 2147483647LL) fail(d, o, " that fits in 32 bits");
+  *p = static_cast<int>(x);
+}
+
+template <class V>
+void store(const KeyDesc& d, const V& v, const Origin& o, std::int64_t* p) {
+  *p = integerOf(d, v, o);
+}
+
+template <class V>
+void store(const KeyDesc& d, const V& v, const Origin& o, bool* p) {
+  if (!v.is_boolean()) fail(d, o, ", got " + typeName(v.type()));
+  *p = v.as_boolean();
+}
+
+template <class V>
+const std::string& stringOf(const KeyDesc& d, const V& v, const Origin& o) {
+  if (!v.is_string()) fail(d, o, ", got " + typeName(v.type()));
+  return v.as_string().str;
+}
+
+template <class V>
+void store(const KeyDesc& d, const V& v, const Origin& o, std::string* p) {
+  const std::string& s = stringOf(d, v, o);
+  if (d.rule == Rule::NonEmpty && s.empty()) fail(d, o);
+  *p = s;
+}
+
+template <class V>
+void store(const KeyDesc& d, const V& v, const Origin& o, FailureModel* p) {
+  const std::string& s = stringOf(d, v, o);
+  if (s == "hybrid") {
+    *p = FailureModel::Hybrid;
+  } else if (s == "mohr_coulomb") {
+    *p = FailureModel::MohrCoulomb;
+  } else {
+    fail(d, o);
+  }
+}
+
+template <class V>
+void store(const KeyDesc& d, const V& v, const Origin& o, BackendKind* p) {
+  const std::string& s = stringOf(d, v, o);
+  if (s == "cpu") {
+    *p = BackendKind::Cpu;
+  } else if (s == "cuda") {
+    *p = BackendKind::Cuda;
+  } else {
+    fail(d, o);
+  }
+}
+
 template <class V>
 void assign(Config& c, const KeyDesc& d, const V& v, const Origin& o) {
-  void* p = d.field(c);
-  switch (d.kind) {
-    case Kind::Real: {
-      double x;
-      if (v.is_floating()) {
-        x = v.as_floating();
-      } else if (v.is_integer()) {
-        x = static_cast<double>(v.as_integer());
-      } else {
-        fail(d, o, ", got " + typeName(v.type()));
-      }
-      if (!ruleHolds(d.rule, x)) fail(d, o);
-      *static_cast<double*>(p) = x;
-      return;
-    }
-    case Kind::Int:
-    case Kind::Int64: {
-      if (!v.is_integer()) fail(d, o, ", got " + typeName(v.type()));
-      const std::int64_t x = v.as_integer();
-      if (!ruleHolds(d.rule, static_cast<double>(x))) fail(d, o);
-      if (d.kind == Kind::Int) {
-        if (x > 2147483647LL) fail(d, o, " that fits in 32 bits");
-        *static_cast<int*>(p) = static_cast<int>(x);
-      } else {
-        *static_cast<std::int64_t*>(p) = x;
-      }
-      return;
-    }
-    case Kind::Bool:
-      if (!v.is_boolean()) fail(d, o, ", got " + typeName(v.type()));
-      *static_cast<bool*>(p) = v.as_boolean();
-      return;
-    case Kind::String:
-      if (!v.is_string()) fail(d, o, ", got " + typeName(v.type()));
-      if (d.rule == Rule::NonEmpty && v.as_string().str.empty()) fail(d, o);
-      *static_cast<std::string*>(p) = v.as_string().str;
-      return;
-    case Kind::Model: {
-      if (!v.is_string()) fail(d, o, ", got " + typeName(v.type()));
-      const std::string& s = v.as_string().str;
-      if (s == "hybrid") {
-        *static_cast<FailureModel*>(p) = FailureModel::Hybrid;
-      } else if (s == "mohr_coulomb") {
-        *static_cast<FailureModel*>(p) = FailureModel::MohrCoulomb;
-      } else {
-        fail(d, o);
-      }
-      return;
-    }
-    case Kind::Backend: {
-      if (!v.is_string()) fail(d, o, ", got " + typeName(v.type()));
-      const std::string& s = v.as_string().str;
-      if (s == "cpu") {
-        *static_cast<BackendKind*>(p) = BackendKind::Cpu;
-      } else if (s == "cuda") {
-        *static_cast<BackendKind*>(p) = BackendKind::Cuda;
-      } else {
-        fail(d, o);
-      }
-      return;
-    }
-  }
+  std::visit([&](auto* p) { store(d, v, o, p); }, d.field(c));
 }
 
 OrderedValue parseToml(const std::string& text, const std::string& origin) {
@@ -703,8 +739,8 @@ void applyOverride(Config& c, const std::string& ov) {
   } catch (const std::exception&) {
     parsed = false;
   }
-  const bool stringy =
-      d->kind == Kind::String || d->kind == Kind::Model || d->kind == Kind::Backend;
+  const Kind kind = kindOf(*d);
+  const bool stringy = kind == Kind::String || kind == Kind::Model || kind == Kind::Backend;
   if (parsed && (!stringy || tree.as_table().at("v").is_string())) {
     assign(c, *d, tree.as_table().at("v"), o);
     return;
@@ -716,30 +752,28 @@ void applyOverride(Config& c, const std::string& ov) {
   fail(*d, o, " (not a TOML value)");
 }
 
+/// A field's value as TOML text: one overload per field type.
+std::string text(const double* p, bool exact) {
+  return exact ? exactDouble(*p) : shortestDouble(*p);
+}
+std::string text(const int* p, bool) { return std::to_string(*p); }
+std::string text(const std::int64_t* p, bool) { return std::to_string(*p); }
+std::string text(const bool* p, bool) { return *p ? "true" : "false"; }
+std::string text(const std::string* p, bool) { return quoteString(*p); }
+std::string text(const FailureModel* p, bool) { return quoteString(modelName(*p)); }
+std::string text(const BackendKind* p, bool) { return quoteString(backendName(*p)); }
+
 std::string valueText(const KeyDesc& d, Config& c, bool exact) {
-  void* p = d.field(c);
-  switch (d.kind) {
-    case Kind::Real: {
-      const double x = *static_cast<double*>(p);
-      return exact ? exactDouble(x) : shortestDouble(x);
-    }
-    case Kind::Int:
-      return std::to_string(*static_cast<int*>(p));
-    case Kind::Int64:
-      return std::to_string(*static_cast<std::int64_t*>(p));
-    case Kind::Bool:
-      return *static_cast<bool*>(p) ? "true" : "false";
-    case Kind::String:
-      return quoteString(*static_cast<std::string*>(p));
-    case Kind::Model:
-      return quoteString(modelName(*static_cast<FailureModel*>(p)));
-    case Kind::Backend:
-      return quoteString(backendName(*static_cast<BackendKind*>(p)));
-  }
-  return "";
+  return std::visit([exact](const auto* p) { return text(p, exact); }, d.field(c));
 }
 
 }  // namespace
+
+const char* modelName(FailureModel m) {
+  return m == FailureModel::Hybrid ? "hybrid" : "mohr_coulomb";
+}
+
+const char* backendName(BackendKind b) { return b == BackendKind::Cuda ? "cuda" : "cpu"; }
 
 Config parseConfig(const std::string& toml_text, const std::vector<std::string>& overrides,
                    const std::string& origin) {

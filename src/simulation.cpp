@@ -19,10 +19,6 @@ namespace icedem {
 
 namespace {
 
-const char* modelName(FailureModel m) {
-  return m == FailureModel::Hybrid ? "hybrid" : "mohr_coulomb";
-}
-
 std::string formatDuration(double s) {
   if (!(s >= 0) || s > 1e8) return "--:--:--";
   const long t = static_cast<long>(s + 0.5);

@@ -8,6 +8,7 @@ packages=(
   libhdf5-openmpi-dev hdf5-tools             # parallel HDF5, h5diff/h5dump
   libeigen3-dev libmetis-dev                 # found by CMake (see README)
   libtoml11-dev libcli11-dev                 # case files, command line
+  nlohmann-json3-dev                         # icedem info --json
   libgtest-dev googletest                    # tests
   python3 python3-numpy python3-scipy python3-matplotlib python3-h5py python3-pil   # analysis, pictures
   clang-format

@@ -29,6 +29,11 @@ class ConfigError : public std::runtime_error {
 enum class FailureModel { MohrCoulomb, Hybrid };
 enum class BackendKind { Cpu, Cuda };
 
+/// The case-file spelling of a failure model: "hybrid" | "mohr_coulomb".
+const char* modelName(FailureModel m);
+/// The case-file spelling of a backend: "cpu" | "cuda".
+const char* backendName(BackendKind b);
+
 struct CaseConfig {
   std::string name = "unnamed";  ///< case.name
   std::string description;       ///< case.description

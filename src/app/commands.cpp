@@ -1,11 +1,10 @@
 #include "icedem/app/commands.hpp"
 
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
-#include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "icedem/config.hpp"
@@ -13,9 +12,9 @@
 #include "icedem/input_limits.hpp"
 #include "icedem/io/checkpoint.hpp"
 #include "icedem/io/history_writer.hpp"
+#include "icedem/io/output_control.hpp"
 #include "icedem/io/output_error.hpp"
 #include "icedem/io/run_folder.hpp"
-#include "icedem/io/snapshot.hpp"
 #include "icedem/model_parameters.hpp"
 #include "icedem/particle_store.hpp"
 #include "icedem/simulation.hpp"
@@ -59,178 +58,6 @@ void printWarnings(const std::vector<std::string>& w, const Communicator& comm) 
   for (const std::string& line : w) std::printf("%s\n", line.c_str());
   std::fflush(stdout);
 }
-
-// ---------------------------------------------------------------------------
-// Checkpoints, snapshots and the stop signals of a run.
-
-/// Set by SIGTERM / SIGUSR1 (what SLURM sends before a job's time ends) and
-/// SIGINT (Ctrl-C): all three checkpoint and stop.
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-extern "C" void onStopSignal(int sig) {
-  // A second Ctrl-C while the first is being honoured ends the run at once.
-  if (sig == SIGINT && g_stop_signal != 0) {
-    std::signal(SIGINT, SIG_DFL);
-    std::raise(SIGINT);
-    return;
-  }
-  g_stop_signal = sig;
-}
-
-void installStopHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = onStopSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGUSR1, &sa, nullptr);
-  sigaction(SIGINT, &sa, nullptr);
-}
-
-/// The output hook of a run: snapshots when due, checkpoints every
-/// output.checkpoint_steps steps and every output.checkpoint_minutes of wall
-/// time, and on SIGTERM / SIGUSR1 a checkpoint and a clean stop. Decisions
-/// that depend on one rank (a signal, the wall clock) are agreed by an
-/// allreduce every kAgreeEvery steps, so every rank takes the same branch.
-class OutputControl {
- public:
-  static constexpr int64_t kAgreeEvery = 10;
-
-  OutputControl(Simulation& sim, const std::string& out_dir, bool quiet)
-      : m_comm(sim.comm()), m_out(out_dir), m_quiet(quiet), m_wall_start(Communicator::wtime()) {
-    const OutputConfig& oc = sim.config().output;
-    m_ckpt_steps = oc.checkpoint_steps;
-    m_ckpt_seconds = oc.checkpoint_minutes * 60.0;
-    m_ckpt_at_end = oc.checkpoint_at_end;
-    // Always a writer: a signal must be able to leave a checkpoint.
-    m_ckpt = std::make_unique<CheckpointWriter>(out_dir + "/checkpoints", oc.checkpoint_keep,
-                                                m_comm, sim.stepIndex());
-    if (m_ckpt->removedLater() > 0 && m_comm.isRoot())
-      std::printf(
-          "removed %lld checkpoints later than step %lld from %s/checkpoints (the run they "
-          "continued is replaced by this one)\n",
-          static_cast<long long>(m_ckpt->removedLater()), static_cast<long long>(sim.stepIndex()),
-          out_dir.c_str());
-    if (oc.snapshot_interval > 0.0) m_snap = std::make_unique<SnapshotWriter>(out_dir, sim);
-  }
-
-  /// Before the first step of a fresh run: the snapshot at t = 0 (a restart
-  /// has the snapshot of its step already, and no fresh per-step outputs).
-  void start(Simulation& sim, bool fresh) {
-    if (m_snap && fresh && sim.stepIndex() == 0) snapshot(sim);
-  }
-
-  /// The step hook: false stops the run.
-  bool afterStep(Simulation& sim) {
-    const int64_t step = sim.stepIndex();
-    if (m_snap && m_snap->due(sim)) snapshot(sim);
-    bool due = m_ckpt_steps > 0 && step % m_ckpt_steps == 0;
-    bool stop = false;
-    if (due || step % kAgreeEvery == 0) {
-      std::vector<double> v = {g_stop_signal != 0 ? 1.0 : 0.0, Communicator::wtime() - m_wall_start,
-                               historyFailed(sim) ? 1.0 : 0.0};
-      m_comm.maxAll(v);
-      stop = v[0] > 0.0;
-      if (v[2] > 0.0) historyError(sim);
-      if (m_ckpt_seconds > 0.0 && v[1] - m_wall_last >= m_ckpt_seconds) due = true;
-    }
-    if (due || stop) checkpoint(sim);
-    if (stop) {
-      m_stopped = true;
-      if (m_comm.isRoot())
-        std::printf(
-            "stopping on a signal at step %lld (t = %.6g s) after the checkpoint; exit code 3\n",
-            static_cast<long long>(step), sim.time());
-      std::fflush(stdout);
-      return false;
-    }
-    return true;
-  }
-
-  /// After the run: a last checkpoint at the end, if the case writes any and
-  /// output.checkpoint_at_end asks for it.
-  void finish(Simulation& sim) {
-    if (m_comm.anyAll(historyFailed(sim))) historyError(sim);
-    if (!m_stopped && m_ckpt_at_end && (m_ckpt_steps > 0 || m_ckpt_seconds > 0.0) &&
-        sim.stepIndex() >= sim.model().steps)
-      checkpoint(sim);
-    if (!m_quiet && m_comm.isRoot() && (m_ckpt->written() > 0 || (m_snap && m_snap->written() > 0)))
-      std::printf("output: %lld checkpoints (%.2f s), %lld snapshots (%.2f s)\n",
-                  static_cast<long long>(m_ckpt->written()), m_ckpt->seconds(),
-                  static_cast<long long>(m_snap ? m_snap->written() : 0),
-                  m_snap ? m_snap->seconds() : 0.0);
-  }
-
-  bool stoppedBySignal() const { return m_stopped; }
-  /// The checkpoint this run wrote last ("" if none).
-  const std::string& lastCheckpoint() const { return m_last_path; }
-
- private:
-  static bool historyFailed(const Simulation& sim) {
-    return sim.history() && !sim.history()->error().empty();
-  }
-
-  /// Collective, once every rank knows the history failed: stops the run
-  /// (OutputError, exit code 1). No checkpoint now: it would be later than
-  /// the history's last row, and a restart from it would leave a gap; the
-  /// latest checkpoint continues the history exactly.
-  [[noreturn]] void historyError(Simulation& sim) {
-    std::string msg;
-    if (m_comm.isRoot() && sim.history()) {
-      const HistoryWriter& h = *sim.history();
-      char buf[200];
-      if (h.rowsWritten() > 0)
-        std::snprintf(buf, sizeof buf,
-                      "; stopped at t = %.6g s; history.h5 keeps its %lld rows to t = %.6g s",
-                      sim.time(), static_cast<long long>(h.rowsWritten()), h.lastTimeWritten());
-      else
-        std::snprintf(buf, sizeof buf, "; stopped at t = %.6g s; history.h5 holds no row yet",
-                      sim.time());
-      msg = h.error() + buf;
-      const std::vector<std::string> ck = listCheckpoints(m_out + "/checkpoints");
-      msg += ck.empty() ? "; no checkpoint to continue from"
-                        : "; after freeing space, icedem restart " + m_out + " continues from " +
-                              ck.back();
-    }
-    m_comm.broadcast(msg, 0);
-    throw OutputError(msg);
-  }
-
-  void snapshot(Simulation& sim) {
-    const double t0 = Communicator::wtime();
-    m_snap->write(sim);
-    sim.addIoTime(Communicator::wtime() - t0);
-  }
-
-  void checkpoint(Simulation& sim) {
-    if (m_ckpt->lastStep() == sim.stepIndex()) return;
-    // Never a checkpoint later than the history on disk: its restart would
-    // leave a gap.
-    sim.flushHistory();
-    if (m_comm.anyAll(historyFailed(sim))) historyError(sim);
-    const std::string path = m_ckpt->write(sim);
-    m_last_path = path;
-    sim.addIoTime(m_ckpt->lastSeconds());
-    // The next interval starts after this write, on every rank alike.
-    m_wall_last = m_comm.maxAll(Communicator::wtime() - m_wall_start);
-    if (!m_quiet && m_comm.isRoot())
-      std::printf("checkpoint %s (%.3g MB, %.3f s)\n", path.c_str(), m_ckpt->lastBytes() / 1e6,
-                  m_ckpt->lastSeconds());
-    std::fflush(stdout);
-  }
-
-  Communicator m_comm;
-  std::string m_out;
-  bool m_quiet;
-  double m_wall_start, m_wall_last = 0.0;  ///< [s]; m_wall_last agreed over the ranks
-  std::string m_last_path;
-  int64_t m_ckpt_steps = 0;
-  double m_ckpt_seconds = 0.0;
-  bool m_ckpt_at_end = true;
-  bool m_stopped = false;
-  std::unique_ptr<CheckpointWriter> m_ckpt;
-  std::unique_ptr<SnapshotWriter> m_snap;
-};
 
 /// The run folder a checkpoint belongs to: OUT of OUT/checkpoints/ckpt_X.h5.
 std::string runFolderOf(const std::string& ckpt) {
@@ -530,26 +357,40 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
     warn += (warn.empty() ? "" : " | ") + std::string(buf);
   }
   if (o.json) {
-    std::printf(
-        "{\n  \"case\": \"%s\",\n  \"particles\": %lld,\n  \"bonds\": %lld,\n  "
-        "\"boundary_particles\": "
-        "%lld,\n  \"lattice\": [%d, %d, %d],\n  \"layers\": %d,\n  \"dt\": %.10g,\n  \"dt_eq4\": "
-        "%.10g,\n  \"dt_stable\": %.10g,\n  \"steps\": %lld,\n  \"end_time\": %.10g,\n  "
-        "\"natural_frequency_hz\": %.10g,\n  \"pile_fixed\": %s,\n  \"memory_bytes\": %.0f,\n  "
-        "\"memory_bytes_per_rank\": %.0f,\n  \"memory_available_per_rank\": %.0f,\n  "
-        "\"failure_model\": \"%s\",\n  \"warning\": \"%s\",\n  \"dt_critical\": %.10g,\n  "
-        "\"dt_undamped\": %.10g,\n  \"dt_gershgorin\": %.10g,\n  \"stability_safety\": %.10g,\n  "
-        "\"omega_max\": %.10g,\n  \"zeta_top_mode\": %.10g,\n  \"contact_damping_ratio\": "
-        "%.10g,\n  \"bond_damping_ratio\": %.10g,\n  \"lattice_thickness\": %.10g,\n  "
-        "\"mass_thickness\": %.10g,\n  \"stack_thickness\": %.10g\n}\n",
-        c.case_.name.c_str(), static_cast<long long>(lat.count()), static_cast<long long>(bonds),
-        static_cast<long long>(boundary), lat.nx(), lat.ny(), lat.nz(), lat.nz(), m.dt, m.dt_eq4,
-        m.dt_stable, static_cast<long long>(m.steps), c.time.end_time, m.pile_natural_frequency_hz,
-        m.pile_fixed ? "true" : "false", mem, per_rank, avail,
-        c.bond.model == FailureModel::Hybrid ? "hybrid" : "mohr_coulomb", warn.c_str(),
-        m.dt_critical, m.stability.dt_undamped, m.dt_gershgorin, c.time.stability_safety,
-        m.stability.omega_max, m.stability.zeta_top, m.damping_ratio, m.bond_damping_ratio,
-        m.lattice_thickness, m.mass_thickness, m.stack_thickness);
+    // A JSON library's output: every string escaped (a case name may hold
+    // any character), numbers as numbers.
+    nlohmann::ordered_json j;
+    j["case"] = c.case_.name;
+    j["particles"] = lat.count();
+    j["bonds"] = bonds;
+    j["boundary_particles"] = boundary;
+    j["lattice"] = {lat.nx(), lat.ny(), lat.nz()};
+    j["layers"] = lat.nz();
+    j["dt"] = m.dt;
+    j["dt_eq4"] = m.dt_eq4;
+    j["dt_stable"] = m.dt_stable;
+    j["steps"] = m.steps;
+    j["end_time"] = c.time.end_time;
+    j["natural_frequency_hz"] = m.pile_natural_frequency_hz;
+    j["pile_fixed"] = m.pile_fixed;
+    j["memory_bytes"] = std::round(mem);
+    j["memory_bytes_per_rank"] = std::round(per_rank);
+    j["memory_available_per_rank"] = std::round(avail);
+    j["failure_model"] = modelName(c.bond.model);
+    j["warning"] = warn;
+    j["dt_critical"] = m.dt_critical;
+    j["dt_undamped"] = m.stability.dt_undamped;
+    j["dt_gershgorin"] = m.dt_gershgorin;
+    j["stability_safety"] = c.time.stability_safety;
+    j["omega_max"] = m.stability.omega_max;
+    j["zeta_top_mode"] = m.stability.zeta_top;
+    j["contact_damping_ratio"] = m.damping_ratio;
+    j["bond_damping_ratio"] = m.bond_damping_ratio;
+    j["lattice_thickness"] = m.lattice_thickness;
+    j["mass_thickness"] = m.mass_thickness;
+    j["stack_thickness"] = m.stack_thickness;
+    // Bytes that are not UTF-8 (a case file may hold any) become U+FFFD, never an exception.
+    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else {
     std::printf("case                 %s\n", c.case_.name.c_str());
     std::printf(
