@@ -8,6 +8,7 @@ target_link_libraries(unit_tests PRIVATE icedem_core GTest::gtest GTest::gtest_m
 target_compile_options(unit_tests PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS})
 # Tests read the shipped inputs and docs: ICEDEM_SOURCE_DIR "/inputs/...".
 target_compile_definitions(unit_tests PRIVATE ICEDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_support.hpp
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Analysis tools (Python, Debian's numpy/scipy/matplotlib/h5py). ICEDEM_BINARY:
@@ -16,6 +17,11 @@ add_test(NAME analysis_tools
          COMMAND ${ICEDEM_PYTHON} -m unittest discover -s ${CMAKE_SOURCE_DIR}/tests/analysis)
 set_tests_properties(analysis_tools PROPERTIES LABELS unit
                      ENVIRONMENT "ICEDEM_BINARY=$<TARGET_FILE:icedem>;OMP_NUM_THREADS=1")
+
+# icedem info --json: JSON whatever the case name holds (a quote, a backslash).
+add_test(NAME info_json COMMAND ${ICEDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/app/info_json.py
+                                $<TARGET_FILE:icedem> ${CMAKE_CURRENT_SOURCE_DIR}/cases/tiny.toml)
+set_tests_properties(info_json PROPERTIES LABELS unit)
 
 # MPI tests: one binary registered at 1, 2 and 3 ranks.
 set(ICEDEM_MPIRUN ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG})
@@ -160,7 +166,7 @@ set_tests_properties(faults_signals PROPERTIES PROCESSORS 2)
 # device, except the one that checks the error given then. On the GPU
 # machine, tools/gpu-check.sh runs the same binaries from a bundle.
 if(ICEDEM_CUDA)
-  add_executable(gpu_tests gpu/gpu_main.cpp gpu/test_gpu_backend.cpp)
+  add_executable(gpu_tests mpi/mpi_main.cpp gpu/test_gpu_backend.cpp)
   target_link_libraries(gpu_tests PRIVATE icedem_core GTest::gtest)
   target_compile_options(gpu_tests PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS})
   target_compile_definitions(gpu_tests PRIVATE ICEDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -189,7 +195,7 @@ if(ICEDEM_CUDA)
   # symbol of icedem_cuda, whose members are then never pulled in.
   add_executable(gpu_tests_emulated gpu/fake_cuda/fake_particle_system_gpu.cpp
                  gpu/fake_cuda/fake_physics_exact.cpp gpu/fake_cuda/fake_physics_fma.cpp
-                 gpu/gpu_main.cpp gpu/test_gpu_backend.cpp)
+                 mpi/mpi_main.cpp gpu/test_gpu_backend.cpp)
   target_include_directories(gpu_tests_emulated BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gpu/fake_cuda)
   target_link_libraries(gpu_tests_emulated PRIVATE icedem_core GTest::gtest)
   target_compile_options(gpu_tests_emulated PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS})
@@ -221,7 +227,7 @@ set_tests_properties(slurm_jobs PROPERTIES LABELS slurm PROCESSORS 2 SKIP_RETURN
                      ENVIRONMENT OMP_NUM_THREADS=1)
 
 # tools/icedem-render on a tiny run: the matplotlib path always, the ParaView
-# path where pvpython and xvfb-run are installed (skipped, 77, otherwise).
+# path where pvpython and Xvfb are installed (skipped, 77, otherwise).
 foreach(backend matplotlib paraview)
   add_test(NAME render_${backend}
            COMMAND ${ICEDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/render/render_check.py

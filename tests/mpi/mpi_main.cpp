@@ -1,6 +1,7 @@
-// GoogleTest main for tests that run on several MPI ranks: MPI is started
-// once, only rank 0 prints, and the exit code is the same on every rank
-// (a failure on any rank fails the test everywhere, never a hang).
+// GoogleTest main for tests that run on several MPI ranks (tests/mpi, and
+// tests/gpu, whose Simulation needs MPI at 1 rank too): MPI is started once,
+// only rank 0 prints, and the exit code is the same on every rank (a
+// failure on any rank fails the test everywhere, never a hang).
 #include <gtest/gtest.h>
 
 #include "icedem/comm/communicator.hpp"

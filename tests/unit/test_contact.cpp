@@ -6,20 +6,10 @@
 #include <cmath>
 
 #include "icedem/physics/contact.hpp"
+#include "test_support.hpp"
 
 namespace icedem {
 namespace {
-
-// Round-off tolerance for closed-form results: a handful of double operations
-// on O(1) numbers, so a few ulps; 1e-12 relative leaves room for that and
-// nothing else (any wrong factor or sign is O(1)).
-constexpr double kRel = 1e-12;
-
-void expectVecNear(Vec3 a, Vec3 b, double tol) {
-  EXPECT_NEAR(a.x, b.x, tol);
-  EXPECT_NEAR(a.y, b.y, tol);
-  EXPECT_NEAR(a.z, b.z, tol);
-}
 
 Vec3 unit(Vec3 v) { return (1.0 / norm(v)) * v; }
 

@@ -14,12 +14,10 @@
 #include "icedem/physics/hybrid_fracture_failure.hpp"
 #include "icedem/physics/mohr_coulomb_failure.hpp"
 #include "icedem/physics/parallel_bond.hpp"
+#include "test_support.hpp"
 
 namespace icedem {
 namespace {
-
-// Round-off tolerance for closed forms (a few operations): 1e-12 relative.
-constexpr double kRel = 1e-12;
 
 // Bohai bond (Table 1): D = 4.48 cm, Kn = 1.72e7 N/m, Ks = 1.72e6 N/m,
 // sigma_t = c = 0.5 MPa, mu_b = 0.2.

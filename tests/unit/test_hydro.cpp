@@ -6,12 +6,10 @@
 #include <cmath>
 
 #include "icedem/physics/hydro.hpp"
+#include "test_support.hpp"
 
 namespace icedem {
 namespace {
-
-// Closed forms from a few double operations: 1e-12 relative is round-off only.
-constexpr double kRel = 1e-12;
 
 constexpr double kR = 0.0224;
 constexpr double kRhoIce = 920.0;

@@ -7,19 +7,10 @@
 
 #include "icedem/physics/bond_state.hpp"
 #include "icedem/physics/parallel_bond.hpp"
+#include "test_support.hpp"
 
 namespace icedem {
 namespace {
-
-// Closed-form results from a few double operations: 1e-12 relative is round-off
-// only; every wrong factor tested here (I for J, 2 Rb, missing A) is O(1).
-constexpr double kRel = 1e-12;
-
-void expectVecNear(Vec3 a, Vec3 b, double tol) {
-  EXPECT_NEAR(a.x, b.x, tol);
-  EXPECT_NEAR(a.y, b.y, tol);
-  EXPECT_NEAR(a.z, b.z, tol);
-}
 
 // Bohai bond: D = 4.48 cm, Rb = r, Kn = 1.72e7 N/m, Ks = 1.72e6 N/m.
 constexpr double kR = 0.0224;

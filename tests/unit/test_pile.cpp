@@ -9,18 +9,10 @@
 #include "icedem/physics/contact.hpp"
 #include "icedem/physics/pile_contact.hpp"
 #include "icedem/physics/pile_oscillator.hpp"
+#include "test_support.hpp"
 
 namespace icedem {
 namespace {
-
-// Closed forms from a few double operations: 1e-12 relative is round-off only.
-constexpr double kRel = 1e-12;
-
-void expectVecNear(Vec3 a, Vec3 b, double tol) {
-  EXPECT_NEAR(a.x, b.x, tol);
-  EXPECT_NEAR(a.y, b.y, tol);
-  EXPECT_NEAR(a.z, b.z, tol);
-}
 
 // Ice-pile contact: Kn_p, Ks_p = 0.1 Kn_p, mu_p = 0.15 (physics.md §8).
 ContactLaw pileLaw(double cn = 0.0) { return {1.0e7, cn, 1.0e6, 0.1 * cn, 0.15}; }
