@@ -194,8 +194,8 @@ struct ContactForceSum {
       const int a = i_is_a ? i : j, b = i_is_a ? j : i;
       const double ddx = p.x[b] - p.x[a], ddy = p.y[b] - p.y[a], ddz = p.z[b] - p.z[a];
       if (!(ddx * ddx + ddy * ddy + ddz * ddz < 4.0 * r * r)) continue;
-      const PairKinematics q = pairKinematics(p, a, b, r);
-      const double overlap = 2.0 * r - q.dist;
+      const PairKinematics kin = pairKinematics(p, a, b, r);
+      const double overlap = 2.0 * r - kin.dist;
       if (!(overlap > 0.0)) continue;
       int c = -1, free_c = -1;
       for (int m = 0; m < kMaxContacts; ++m) {
@@ -208,10 +208,11 @@ struct ContactForceSum {
       }
       Vec3 ds{0.0, 0.0, 0.0};
       if (c >= 0) {
-        const int cq = contactSlot(p, i, c);
-        ds = {p.cs_x[cq], p.cs_y[cq], p.cs_z[cq]};
+        const int slot = contactSlot(p, i, c);
+        ds = {p.cs_x[slot], p.cs_y[slot], p.cs_z[slot]};
       }
-      const ContactResult cr = linearContact(s.ice_contact, overlap, q.n, r, r, q.v_rel, ds, s.dt);
+      const ContactResult cr =
+          linearContact(s.ice_contact, overlap, kin.n, r, r, kin.v_rel, ds, s.dt);
       if (i_is_a) {
         f += cr.force_a;
         t += cr.torque_a;
@@ -225,11 +226,11 @@ struct ContactForceSum {
         ++overflow;  // no slot: the history restarts next step (reported)
         continue;
       }
-      const int cq = contactSlot(p, i, c);
-      p.contact_partner[cq] = gj;
-      p.cs_x[cq] = ds.x;
-      p.cs_y[cq] = ds.y;
-      p.cs_z[cq] = ds.z;
+      const int slot = contactSlot(p, i, c);
+      p.contact_partner[slot] = gj;
+      p.cs_x[slot] = ds.x;
+      p.cs_y[slot] = ds.y;
+      p.cs_z[slot] = ds.z;
       seen |= (1u << c);
     }
     // Free the slots of pairs that stopped touching. An empty slot already
@@ -237,12 +238,12 @@ struct ContactForceSum {
     // written (the same memory, 32 bytes less traffic an empty slot).
     for (int m = 0; m < kMaxContacts; ++m) {
       if (seen & (1u << m)) continue;
-      const int q = contactSlot(p, i, m);
-      if (p.contact_partner[q] < 0) continue;
-      p.contact_partner[q] = -1;
-      p.cs_x[q] = 0.0;
-      p.cs_y[q] = 0.0;
-      p.cs_z[q] = 0.0;
+      const int slot = contactSlot(p, i, m);
+      if (p.contact_partner[slot] < 0) continue;
+      p.contact_partner[slot] = -1;
+      p.cs_x[slot] = 0.0;
+      p.cs_y[slot] = 0.0;
+      p.cs_z[slot] = 0.0;
     }
 
     const Vec3 xi = positionOf(p, i), vi = velocityOf(p, i), wi = spinOf(p, i);
