@@ -119,18 +119,18 @@ const KeyDesc kKeys[] = {
   {"ice", "compressive_strength", Rule::Positive, "a strength", "Pa",
    "uniaxial compressive strength, reported for comparison with ISO 19906 (not used by the laws)",
    "Bohai JZ9-3, paper Table 1", ICEDEM_FIELD(ice.compressive_strength)},
-  {"ice", "feed", Kind::Bool, Rule::Any, "a boolean", "",
+  {"ice", "feed", Rule::Any, "a boolean", "",
    "endless ice: new rows of intact ice are fed behind the driven x- rows and elements far "
    "downstream are cleared, so the domain stays the same size (physics.md 10)",
    "not in the paper: physics.md 10", ICEDEM_FIELD(ice.feed)},
-  {"ice", "clear_downstream", Kind::Real, Rule::Any, "a distance", "m",
+  {"ice", "clear_downstream", Rule::Any, "a distance", "m",
    "ice.feed: elements farther than this past the pile axis (x) are removed; < 0: 2 Dp",
    "not in the paper: physics.md 10", ICEDEM_FIELD(ice.clear_downstream)},
-  {"ice", "clear_fragment_size", Kind::Int, Rule::AtLeast1, "a number of elements", "",
+  {"ice", "clear_fragment_size", Rule::AtLeast1, "a number of elements", "",
    "ice.feed: fragments of fewer bonded elements past the pile axis and beyond "
    "ice.clear_fragment_distance are removed",
    "not in the paper: physics.md 10", ICEDEM_FIELD(ice.clear_fragment_size)},
-  {"ice", "clear_fragment_distance", Kind::Real, Rule::Any, "a distance", "m",
+  {"ice", "clear_fragment_distance", Rule::Any, "a distance", "m",
    "ice.feed: distance from the pile axis beyond which small fragments are removed; < 0: Dp",
    "not in the paper: physics.md 10", ICEDEM_FIELD(ice.clear_fragment_distance)},
   // [bond]
