@@ -163,12 +163,12 @@ ICEDEM_HD ICEDEM_INLINE int findContactSlot(const ParticleView& p, int i, int64_
 ICEDEM_HD ICEDEM_INLINE void freeUnseenContacts(const ParticleView& p, int i, unsigned seen) {
   for (int m = 0; m < kMaxContacts; ++m) {
     if (seen & (1u << m)) continue;
-    const int q = contactSlot(p, i, m);
-    if (p.contact_partner[q] < 0) continue;
-    p.contact_partner[q] = -1;
-    p.cs_x[q] = 0.0;
-    p.cs_y[q] = 0.0;
-    p.cs_z[q] = 0.0;
+    const int slot = contactSlot(p, i, m);
+    if (p.contact_partner[slot] < 0) continue;
+    p.contact_partner[slot] = -1;
+    p.cs_x[slot] = 0.0;
+    p.cs_y[slot] = 0.0;
+    p.cs_z[slot] = 0.0;
   }
 }
 
@@ -297,17 +297,18 @@ struct ContactForceSum {
       const int a = i_is_a ? i : j, b = i_is_a ? j : i;
       const double ddx = p.x[b] - p.x[a], ddy = p.y[b] - p.y[a], ddz = p.z[b] - p.z[a];
       if (!(ddx * ddx + ddy * ddy + ddz * ddz < 4.0 * r * r)) continue;
-      const PairKinematics q = pairKinematics(p, a, b, r);
-      const double overlap = 2.0 * r - q.dist;
+      const PairKinematics kin = pairKinematics(p, a, b, r);
+      const double overlap = 2.0 * r - kin.dist;
       if (!(overlap > 0.0)) continue;
       int free_c;
       int c = findContactSlot(p, i, gj, free_c);
       Vec3 ds{0.0, 0.0, 0.0};
       if (c >= 0) {
-        const int cq = contactSlot(p, i, c);
-        ds = {p.cs_x[cq], p.cs_y[cq], p.cs_z[cq]};
+        const int slot = contactSlot(p, i, c);
+        ds = {p.cs_x[slot], p.cs_y[slot], p.cs_z[slot]};
       }
-      const ContactResult cr = linearContact(s.ice_contact, overlap, q.n, r, r, q.v_rel, ds, s.dt);
+      const ContactResult cr =
+          linearContact(s.ice_contact, overlap, kin.n, r, r, kin.v_rel, ds, s.dt);
       if (i_is_a) {
         f += cr.force_a;
         t += cr.torque_a;
@@ -321,11 +322,11 @@ struct ContactForceSum {
         ++overflow;  // no slot: the history restarts next step (reported)
         continue;
       }
-      const int cq = contactSlot(p, i, c);
-      p.contact_partner[cq] = gj;
-      p.cs_x[cq] = ds.x;
-      p.cs_y[cq] = ds.y;
-      p.cs_z[cq] = ds.z;
+      const int slot = contactSlot(p, i, c);
+      p.contact_partner[slot] = gj;
+      p.cs_x[slot] = ds.x;
+      p.cs_y[slot] = ds.y;
+      p.cs_z[slot] = ds.z;
       seen |= (1u << c);
     }
     // Free the slots of pairs that stopped touching.
