@@ -44,6 +44,12 @@ struct ParticleSystemGPU::Device {
   gpu::DeviceArray<uint32_t> cell, sorted_cell;
   gpu::DeviceArray<double> scratch, reduce_out;
   gpu::DeviceArray<int64_t> sums;
+  /// tallyCounts' sums since takeCounts (StepCountsBody's order), zeroed by it.
+  gpu::DeviceArray<int64_t> tally;
+  /// The pile (StepParams::pile points here), advanced on the device by
+  /// advancePile or written by setPileState; staged through the pinned copy.
+  gpu::DeviceArray<PileState> pile_state;
+  gpu::PinnedArray<PileState> h_pile_state;
   gpu::DeviceArray<int> num_selected;
   gpu::DeviceArray<unsigned char> temp;
   gpu::DeviceArray<PileContribution> pile;

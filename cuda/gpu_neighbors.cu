@@ -42,6 +42,16 @@ struct CellStartsBody {
   }
 };
 
+/// Sets *out when an owned particle's gid is not below the next one's
+/// (a plain store of 1 from any thread that finds one), item i < n_owned - 1.
+struct GidOrderBody {
+  const int64_t* gid;
+  int* out;
+  __device__ void operator()(int i) const {
+    if (gid[i] >= gid[i + 1]) *out = 1;
+  }
+};
+
 }  // namespace
 
 int64_t ParticleSystemGPU::buildNeighbors(const NeighborBuild& nb) {
@@ -124,6 +134,12 @@ int64_t ParticleSystemGPU::buildNeighbors(const NeighborBuild& nb) {
     }
     ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.h_sums.p + 6, d.num_selected.p + 1, 2 * sizeof(int),
                                       cudaMemcpyDeviceToHost, d.stream));
+    // Owned particles in gid order (ownedInGidOrder): the pile's sum order.
+    int* unordered = d.num_selected.p + 3;
+    ICEDEM_CUDA_CHECK(cudaMemsetAsync(unordered, 0, sizeof(int), d.stream));
+    if (no > 1) forEachDevice(no - 1, GidOrderBody{v.gid, unordered}, d.stream);
+    ICEDEM_CUDA_CHECK(
+        cudaMemcpyAsync(d.h_sums.p + 7, unordered, sizeof(int), cudaMemcpyDeviceToHost, d.stream));
   }
 
   int64_t over = 0;
@@ -141,6 +157,11 @@ int64_t ParticleSystemGPU::buildNeighbors(const NeighborBuild& nb) {
     d.sync();
     over = d.h_sums.p[4];
     std::memcpy(d.part_count, d.h_sums.p + 6, 2 * sizeof(int));
+    int unordered_host = 0;
+    std::memcpy(&unordered_host, d.h_sums.p + 7, sizeof(int));
+    m_owned_in_gid_order = unordered_host == 0;
+  } else {
+    m_owned_in_gid_order = true;
   }
   d.last_touching = -1;
   return over;

@@ -6,6 +6,7 @@
 #include <thrust/iterator/counting_iterator.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cub/device/device_reduce.cuh>
 #include <cub/device/device_select.cuh>
@@ -15,6 +16,7 @@
 #include "gpu_backend.hpp"
 #include "gpu_device.cuh"
 #include "icedem/kernels/integrate.hpp"
+#include "icedem/kernels/pile_update.hpp"
 
 namespace icedem {
 
@@ -64,6 +66,11 @@ ParticleSystemGPU::ParticleSystemGPU(int64_t global_count, int device)
   d.prof.on = d.tune.profile;
   d.reduce_out.reserve(8);
   d.sums.reserve(8);
+  d.tally.reserve(8);
+  ICEDEM_CUDA_CHECK(cudaMemsetAsync(d.tally.p, 0, kStepCounts * sizeof(int64_t), d.stream));
+  d.pile_state.reserve(1);
+  d.h_pile_state.reserve(1);
+  ICEDEM_CUDA_CHECK(cudaMemsetAsync(d.pile_state.p, 0, sizeof(PileState), d.stream));
   d.num_selected.reserve(1);
   d.h_reduce.reserve(8);
   d.h_sums.reserve(8);
@@ -223,11 +230,10 @@ void ParticleSystemGPU::kick(const StepParams& s) {
   m_d->phys->kick(m_d->v, s, m_d->stream);
 }
 
-double ParticleSystemGPU::maxOfScratch(int n) {
+double ParticleSystemGPU::maxOf(const double* in, int n) {
   Device& d = *m_d;
-  double* out = d.scratch.p;
   d.cub([&](void* t, size_t& b) {
-    return cub::DeviceReduce::Max(t, b, out, d.reduce_out.p, n, d.stream);
+    return cub::DeviceReduce::Max(t, b, in, d.reduce_out.p, n, d.stream);
   });
   ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.h_reduce.p, d.reduce_out.p, sizeof(double),
                                     cudaMemcpyDeviceToHost, d.stream));
@@ -241,8 +247,9 @@ double ParticleSystemGPU::maxDisplacementSq() {
   gpu::Timed timed(d.prof, d.stream, gpu::kDisplacement);
   const int n = d.v.n_owned;
   if (n == 0) return 0.0;
-  d.phys->displacementSq(d.v, d.scratch.reserve(static_cast<size_t>(n)), d.stream);
-  return maxOfScratch(n);
+  double* out = d.scratch.reserve(static_cast<size_t>(n));
+  d.phys->displacementSq(d.v, out, d.stream);
+  return maxOf(out, n);
 }
 
 double ParticleSystemGPU::maxSpeedSq() {
@@ -252,8 +259,22 @@ double ParticleSystemGPU::maxSpeedSq() {
   const int n = d.v.n_owned;
   if (n == 0) return 0.0;
   // Not a physics launch (no FMA variant needed): the guard's maximum only.
-  forEachDevice(n, SpeedSq{d.v, d.scratch.reserve(static_cast<size_t>(n))}, d.stream);
-  return maxOfScratch(n);
+  double* out = d.scratch.reserve(static_cast<size_t>(n));
+  forEachDevice(n, SpeedSq{d.v, out}, d.stream);
+  return maxOf(out, n);
+}
+
+double ParticleSystemGPU::maxAllowanceOverrun(double half_skin) {
+  ensureDevice();
+  Device& d = *m_d;
+  gpu::Timed timed(d.prof, d.stream, gpu::kDisplacement);
+  const int n = d.v.n_owned;
+  if (n == 0) return -HUGE_VAL;
+  // Not a physics launch: it schedules the checks only (the rebuild test is
+  // maxDisplacementSq's, the exact physics build's).
+  double* out = d.scratch.reserve(static_cast<size_t>(n));
+  forEachDevice(n, AllowanceOverrun{d.v, half_skin * half_skin, out}, d.stream);
+  return maxOf(out, n);
 }
 
 StepCounts ParticleSystemGPU::counts() {
@@ -282,6 +303,81 @@ StepCounts ParticleSystemGPU::counts() {
   c.failures_instant = d.h_sums.p[5];
   d.last_touching = c.touching;
   return c;
+}
+
+// The step's counts stay on the device: tallyCounts only queues the sum
+// into the tally (touching, this step's alone, is zeroed first), and the
+// host reads it at history samples, checkpoints and the end (takeCounts).
+void ParticleSystemGPU::tallyCounts() {
+  ensureDevice();
+  Device& d = *m_d;
+  gpu::Timed timed(d.prof, d.stream, gpu::kCounts);
+  unsigned long long* out = reinterpret_cast<unsigned long long*>(d.tally.p);
+  ICEDEM_CUDA_CHECK(cudaMemsetAsync(out + 3, 0, sizeof(int64_t), d.stream));
+  const int n = d.v.n_owned;
+  if (n > 0)
+    forEachDevice(n, StepCountsBody{d.v.failures, d.v.overflow, d.v.missing, d.v.pile_touch, out},
+                  d.stream);
+}
+
+StepCounts ParticleSystemGPU::takeCounts() {
+  ensureDevice();
+  Device& d = *m_d;
+  gpu::Timed timed(d.prof, d.stream, gpu::kCounts);
+  ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.h_sums.p, d.tally.p, kStepCounts * sizeof(int64_t),
+                                    cudaMemcpyDeviceToHost, d.stream));
+  // Zero the sums; touching (slot 3) is a state and stays.
+  ICEDEM_CUDA_CHECK(cudaMemsetAsync(d.tally.p, 0, 3 * sizeof(int64_t), d.stream));
+  ICEDEM_CUDA_CHECK(cudaMemsetAsync(d.tally.p + 4, 0, 2 * sizeof(int64_t), d.stream));
+  d.sync();
+  StepCounts c;
+  c.failures = d.h_sums.p[0];
+  c.overflow = d.h_sums.p[1];
+  c.missing = d.h_sums.p[2];
+  c.touching = d.h_sums.p[3];
+  c.failures_shear = d.h_sums.p[4];
+  c.failures_instant = d.h_sums.p[5];
+  return c;
+}
+
+const PileState* ParticleSystemGPU::pileState() { return m_d->pile_state.p; }
+
+void ParticleSystemGPU::setPileState(const PileState& s) {
+  Device& d = *m_d;
+  d.sync();  // the pinned copy may still feed the previous upload
+  *d.h_pile_state.p = s;
+  ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.pile_state.p, d.h_pile_state.p, sizeof(PileState),
+                                    cudaMemcpyHostToDevice, d.stream));
+}
+
+PileState ParticleSystemGPU::readPileState() {
+  Device& d = *m_d;
+  ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.h_pile_state.p, d.pile_state.p, sizeof(PileState),
+                                    cudaMemcpyDeviceToHost, d.stream));
+  d.sync();
+  return *d.h_pile_state.p;
+}
+
+// One rank: the touching particles compacted in local (= gid) order, their
+// count left on the device, and one thread sums and advances the pile (the
+// physics launcher: the exact build's arithmetic, as the host's).
+void ParticleSystemGPU::advancePile(double dt_finish, double dt_begin) {
+  ensureDevice();
+  Device& d = *m_d;
+  gpu::Timed timed(d.prof, d.stream, gpu::kPile);
+  const int n = d.v.n_owned;
+  int32_t* sel = d.sel_idx.reserve(static_cast<size_t>(std::max(n, 1)));
+  int* num = d.num_selected.p;
+  if (n > 0) {
+    const int32_t* flags = d.v.pile_touch;
+    d.cub([&](void* t, size_t& b) {
+      return cub::DeviceSelect::Flagged(t, b, thrust::counting_iterator<int32_t>(0), flags, sel,
+                                        num, n, d.stream);
+    });
+  } else {
+    ICEDEM_CUDA_CHECK(cudaMemsetAsync(num, 0, sizeof(int), d.stream));
+  }
+  d.phys->advancePile(d.v, sel, num, d.pile_state.p, dt_finish, dt_begin, d.stream);
 }
 
 std::vector<PileContribution> ParticleSystemGPU::pileContributions() {

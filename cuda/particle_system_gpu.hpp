@@ -52,8 +52,15 @@ class ParticleSystemGPU : public ParticleSystem {
   void kick(const StepParams& s) override;
   double maxDisplacementSq() override;
   double maxSpeedSq() override;
+  double maxAllowanceOverrun(double half_skin) override;
   StepCounts counts() override;
+  void tallyCounts() override;
+  StepCounts takeCounts() override;
   std::vector<PileContribution> pileContributions() override;
+  const PileState* pileState() override;
+  void setPileState(const PileState& s) override;
+  PileState readPileState() override;
+  void advancePile(double dt_finish, double dt_begin) override;
   int64_t buildNeighbors(const NeighborBuild& nb) override;
   void packGhosts(const std::vector<int32_t>& idx, std::vector<double>& out) override;
   void unpackGhosts(int first, const std::vector<double>& in) override;
@@ -83,8 +90,8 @@ class ParticleSystemGPU : public ParticleSystem {
   struct Device;  ///< the device side (opaque outside particle_system_gpu.cu)
 
  private:
-  /// The maximum of the first n doubles of the scratch buffer (CUB), to the host.
-  double maxOfScratch(int n);
+  /// The maximum of n doubles in device memory (CUB), to the host.
+  double maxOf(const double* in, int n);
   void ensureDevice();  ///< uploads the host state if nothing is on the device yet
   std::unique_ptr<Device> m_d;
 };

@@ -15,6 +15,7 @@
 #include "icedem/kernels/neighbors.hpp"
 #include "icedem/kernels/step_params.hpp"
 #include "icedem/particle_view.hpp"
+#include "icedem/physics/pile_motion.hpp"
 
 namespace icedem {
 namespace gpu {
@@ -34,6 +35,10 @@ struct PhysicsLaunchers {
   void (*computeForcesBounded)(const ParticleView& v, const StepParams& s, int min_blocks,
                                bool split, const int32_t* list, int n, cudaStream_t st);
   void (*kick)(const ParticleView& v, const StepParams& s, cudaStream_t st);
+  /// One thread: the pile's load over the `*count` particles of `touching`
+  /// (count in device memory) and its step (AdvancePile).
+  void (*advancePile)(const ParticleView& v, const int32_t* touching, const int* count,
+                      PileState* pile, double dt_finish, double dt_begin, cudaStream_t st);
   /// out[i] = squared displacement since the last build, i < n_owned.
   void (*displacementSq)(const ParticleView& v, double* out, cudaStream_t st);
   /// cell[i] for i < n_total.

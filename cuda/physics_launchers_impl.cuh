@@ -9,6 +9,7 @@
 #include "icedem/kernels/forces.hpp"
 #include "icedem/kernels/integrate.hpp"
 #include "icedem/kernels/neighbors.hpp"
+#include "icedem/kernels/pile_update.hpp"
 #include "physics_launch.cuh"
 
 #ifndef ICEDEM_PHYSICS_GETTER
@@ -84,6 +85,10 @@ void computeForcesBoundedLaunch(const ParticleView& v, const StepParams& s, int 
 void kickLaunch(const ParticleView& v, const StepParams& s, cudaStream_t st) {
   forEachDevice(v.n_owned, local(Kick{v, s}), st);
 }
+void advancePileLaunch(const ParticleView& v, const int32_t* touching, const int* count,
+                       PileState* pile, double dt_finish, double dt_begin, cudaStream_t st) {
+  forEachDevice(1, local(AdvancePile{v, touching, count, pile, dt_finish, dt_begin}), st);
+}
 void displacementSqLaunch(const ParticleView& v, double* out, cudaStream_t st) {
   forEachDevice(v.n_owned, local(DisplacementSq{v, out}), st);
 }
@@ -102,15 +107,10 @@ void rebuildAllowanceLaunch(const ParticleView& v, const CellGridView& g, const 
 }  // namespace
 
 const PhysicsLaunchers& ICEDEM_PHYSICS_GETTER() {
-  static const PhysicsLaunchers launchers{ICEDEM_PHYSICS_NAME,
-                                          kickDriftLaunch,
-                                          computeForcesLaunch,
-                                          computeForcesBoundedLaunch,
-                                          kickLaunch,
-                                          displacementSqLaunch,
-                                          cellIndexLaunch,
-                                          buildNeighborsLaunch,
-                                          rebuildAllowanceLaunch};
+  static const PhysicsLaunchers launchers{
+      ICEDEM_PHYSICS_NAME,  kickDriftLaunch,       computeForcesLaunch,  computeForcesBoundedLaunch,
+      kickLaunch,           advancePileLaunch,     displacementSqLaunch, cellIndexLaunch,
+      buildNeighborsLaunch, rebuildAllowanceLaunch};
   return launchers;
 }
 

@@ -9,8 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "icedem/core/for_each_host.hpp"
-#include "icedem/kernels/pack.hpp"
+#include "icedem/core/scoped_timer.hpp"
 #ifdef ICEDEM_HAVE_CUDA
 #include "gpu_backend.hpp"  // cuda/: the CUDA backend's factory, plain C++
 #endif
@@ -43,7 +42,7 @@ Simulation::Simulation(const Config& c, const Communicator& comm, RunOptions opt
                                                  m_model.cutoff);
   m_system = makeParticleSystem(m_config, m_lattice.count(), m_comm);
   m_system->setGhostRefreshOnDevice(c.run.cuda_aware_mpi);
-  m_halo = std::make_unique<HaloExchange>(m_comm);
+  m_exchange = std::make_unique<SlabCommunicator>(m_comm, *m_decomp, *m_system);
 #ifdef ICEDEM_HAVE_CUDA
   // Ranks sharing a GPU: measured on one H100 shared by 2 ranks (Bohai),
   // the two force launches of the overlap cost 15 % (the ranks' kernels are
@@ -90,18 +89,17 @@ StepParams Simulation::stepParams() const {
   s.ice_contact = m_model.ice_contact;
   s.pile_contact = m_model.pile_contact;
   s.bond = m_model.bond;
-  s.hybrid = m_config.bond.model == FailureModel::Hybrid ? 1 : 0;
+  s.failure =
+      m_config.bond.model == FailureModel::Hybrid ? FailureLaw::Hybrid : FailureLaw::MohrCoulomb;
   s.mohr_coulomb = m_model.mohr_coulomb;
   s.hybrid_failure = m_model.hybrid;
   s.water = m_model.water;
   s.boundary_kn = m_model.boundary_kn;
   s.boundary_cn = m_model.boundary_cn;
-  s.cutoff = m_model.cutoff;
   const double t = time();
   s.ice_speed = iceSpeed(t);
   s.current_speed = m_config.ice.current_speed >= 0.0 ? m_config.ice.current_speed : s.ice_speed;
-  s.pile = m_pile.kinematics();
-  s.pile_active = 1;
+  s.pile = m_system->pileState();
   return s;
 }
 
@@ -112,6 +110,7 @@ void Simulation::restoreState(int64_t step, int64_t failures_total, int64_t fail
   m_failures_total = failures_total;
   m_failures_since_sample = failures_since_sample;
   m_pile.unpack(pile_state);
+  m_system->setPileState(m_pile.state());
   if (static_cast<int>(cuts.size()) == m_comm.size() + 1) m_decomp->setCuts(cuts);
   m_restored = true;
 }
@@ -129,11 +128,14 @@ void Simulation::setup() {
     for (size_t k = 0; k < h.bond_status.size(); ++k) slots += h.bond_status[k] != kBondEmpty;
     m_bonds_initial = m_comm.sumAll(slots) / 2;
   }
+  m_system->setPileState(m_pile.state());
   rebuild(true);
   if (!m_restored) {
-    // Forces at t = 0 (velocities zero: no history changes), then the pile.
+    // Forces at t = 0 (velocities zero: no history changes), then the pile:
+    // its load only, and the first half of its next step.
     m_system->computeForces(stepParams());
-    m_touching = reducePileLoad(m_system->counts()).touching;
+    m_touching = m_exchange->sum(m_system->counts()).touching;
+    phasePile(0.0);
   }
   if (m_opt.write_history && m_comm.isRoot()) {
     std::filesystem::create_directories(m_opt.out_dir);
@@ -168,10 +170,10 @@ void Simulation::rebuild(bool rebalance) {
   // Everything here goes through the ParticleSystem's rebuild methods, so a
   // GPU rank moves only migrants and ghost records across PCIe, never its
   // whole state.
-  const double t0 = Communicator::wtime();
+  ScopedTimer timer(m_timers.rebuild);
   // Positions decide slabs, ghosts and cells: a runaway or non-finite one
   // must stop the run here, not index memory.
-  checkGuard();
+  checkGuard(false);
   if (rebalance && m_comm.size() > 1) {
     // Cost of a particle: a constant for its own work plus one per neighbour
     // (pairs dominate the step).
@@ -182,10 +184,19 @@ void Simulation::rebuild(bool rebalance) {
     m_decomp->rebalance(m_comm, m_system->ownedX(), cost.data(), n);
     m_last_rebalance = m_step;
   }
-  migrate();
-  exchangeGhosts();
+  m_timers.migrated += m_exchange->migrate();
+  // A neighbour needs every particle within the ghost width of the cut:
+  // what any pair evaluation before the next rebuild can read (cutoff 2r +
+  // skin covers contacts and bonds, physics.md §4).
+  m_exchange->exchangeGhosts(ghostWidth());
   const int64_t over = m_system->buildNeighbors(neighborBuild());
   m_overflow_total += m_comm.sumAll(over);
+  // One rank whose particles are in gid order sums the pile load on the
+  // backend in that order; otherwise the pile message does (the backend's
+  // pile is current either way).
+  const bool on_backend = m_comm.size() == 1 && m_system->ownedInGidOrder();
+  if (m_pile_on_backend && !on_backend) m_pile.setState(m_system->readPileState());
+  m_pile_on_backend = on_backend;
   // Measured balance: neighbours + a constant, per rank.
   int64_t my_cost = 0;
   {
@@ -196,7 +207,6 @@ void Simulation::rebuild(bool rebalance) {
   m_imbalance = SlabDecomposition::imbalance(m_comm, static_cast<double>(my_cost));
   m_force_rebuild = false;
   ++m_timers.rebuilds;
-  m_timers.rebuild += Communicator::wtime() - t0;
 }
 
 NeighborBuild Simulation::neighborBuild() const {
@@ -219,194 +229,177 @@ NeighborBuild Simulation::neighborBuild() const {
   return b;
 }
 
-void Simulation::migrate() {
-  if (m_comm.size() == 1) return;
-  const int n = m_system->nOwned(), me = m_comm.rank();
-  const double* x = m_system->ownedX();
-  std::vector<std::vector<int32_t>> to(static_cast<size_t>(m_comm.size()));
-  std::vector<int32_t> keep;
-  keep.reserve(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    const int dest = m_decomp->owner(x[i]);
-    if (dest != me)
-      to[static_cast<size_t>(dest)].push_back(i);
-    else
-      keep.push_back(i);
+// The rebuild check bound. A rebuild is due when a particle has moved more
+// than its allowance a_i = sqrt(h^2 + slack2_i) (h the half skin) since the
+// last build: |x - x_build|^2 - slack2 > h^2, the test every check makes.
+// A check also reads the room R = min over every particle of every rank of
+// a_i - |x_i - x_build| (AllowanceOverrun) and the largest speed v. In k
+// steps a particle moves at most k dt v', v' its largest speed meanwhile, so
+// no rebuild can fall due before the next check while k dt v' < R. Taking
+// v' <= kSpeedGrowth v, the next check comes after
+//   k = floor(R / (kSpeedGrowth v dt))
+// steps, at least 1 and at most kMaxCheckInterval. No step between checks
+// would have rebuilt, so the rebuilds fall on the same steps as with a
+// check every step (and results do not depend on them anyway, provided no
+// pair comes within 2r unlisted: the allowances keep that). The assumption
+// is that no element more than doubles the largest speed within
+// kMaxCheckInterval steps; near the limit (k = 1) every step is checked.
+constexpr double kSpeedGrowth = 2.0;
+constexpr int64_t kMaxCheckInterval = 8;
+
+int64_t Simulation::checkInterval(const RebuildCheck& c) const {
+  const double room = -c.overrun;
+  const double per_step = kSpeedGrowth * std::sqrt(c.speed2) * m_model.dt;
+  if (!(room > 0.0) || !(per_step < room)) return 1;  // also NaN and infinite speeds
+  const double k = std::floor(room / per_step);
+  return k >= static_cast<double>(kMaxCheckInterval)
+             ? kMaxCheckInterval
+             : std::max<int64_t>(1, static_cast<int64_t>(k));
+}
+
+void Simulation::phaseKickDrift() {
+  ScopedTimer timer(m_timers.compute);
+  m_system->kickDrift(stepParams(), iceSpeed(time() + 0.5 * m_model.dt));
+}
+
+bool Simulation::phaseRebuildCheck() {
+  if (m_force_rebuild) return true;
+  if (m_step < m_next_check) return false;
+  RebuildCheck local;
+  {
+    ScopedTimer timer(m_timers.compute);
+    local.excess2 = m_system->maxDisplacementSq();
+    local.overrun = m_system->maxAllowanceOverrun(0.5 * m_model.skin);
+    local.speed2 = m_system->maxSpeedSq();
   }
-  std::vector<std::vector<double>> send(static_cast<size_t>(m_comm.size()));
-  for (size_t r = 0; r < to.size(); ++r)
-    if (!to[r].empty()) m_system->packParticles(to[r], send[r]);
-  const std::vector<double> recv = m_comm.alltoallv(send);
-  const int arriving = static_cast<int>(recv.size() / kParticleRecordWords);
-  if (static_cast<int>(keep.size()) < n || arriving > 0) m_system->replaceOwned(keep, recv);
-  m_timers.migrated += arriving;
-}
-
-void Simulation::exchangeGhosts() {
-  const int n = m_system->nOwned(), me = m_comm.rank();
-  m_ghost_left.clear();
-  m_ghost_right.clear();
-  m_system->resizeGhosts(0);
-  if (m_comm.size() == 1) return;
-  // A neighbour needs every particle within the ghost width of the cut:
-  // what any pair evaluation before the next rebuild can read (cutoff 2r +
-  // skin covers contacts and bonds, physics.md §4).
-  const double gw = ghostWidth();
-  const double lo = m_decomp->lo(me), hi = m_decomp->hi(me);
-  const double* x = m_system->ownedX();
-  for (int i = 0; i < n; ++i) {
-    if (me > 0 && x[i] < lo + gw) m_ghost_left.push_back(i);
-    if (me + 1 < m_comm.size() && x[i] >= hi - gw) m_ghost_right.push_back(i);
+  RebuildCheck all;
+  {
+    ScopedTimer timer(m_timers.comm);
+    all = m_exchange->agree(local);
   }
-  // Counts are new: they travel with the records.
-  m_system->packGhosts(m_ghost_left, m_ghost_to_l);
-  m_system->packGhosts(m_ghost_right, m_ghost_to_r);
-  m_comm.neighborExchange(m_ghost_to_l, m_ghost_to_r, m_ghost_from_l, m_ghost_from_r);
-  m_ghosts_from_left = static_cast<int>(m_ghost_from_l.size() / kGhostRecordWords);
-  const int nr = static_cast<int>(m_ghost_from_r.size() / kGhostRecordWords);
-  m_system->resizeGhosts(m_ghosts_from_left + nr);
-  m_system->unpackGhosts(n, m_ghost_from_l);
-  m_system->unpackGhosts(n + m_ghosts_from_left, m_ghost_from_r);
+  const double half_skin = 0.5 * m_model.skin;
+  // Written so that a NaN displacement rebuilds too, where the guard stops it.
+  if (!(all.excess2 <= half_skin * half_skin)) return true;
+  ++m_timers.checks;
+  m_next_check = m_step + (m_opt.check_rebuild_every_step ? 1 : checkInterval(all));
+  return false;
 }
 
-void Simulation::startGhostRefresh() {
-  // The counts are the last rebuild's on both sides: no size round. The
-  // buffers are the backend's (device memory for a CUDA-aware MPI).
-  const int n = m_system->nOwned();
-  const int nl = m_ghosts_from_left, nr = m_system->nTotal() - n - m_ghosts_from_left;
-  const int w = kGhostRecordWords;
-  const double* sl = m_system->packGhostRefresh(0, m_ghost_left);
-  const double* sr = m_system->packGhostRefresh(1, m_ghost_right);
-  double* rl = m_system->ghostRefreshBuffer(0, nl);
-  double* rr = m_system->ghostRefreshBuffer(1, nr);
-  m_halo->start(sl, static_cast<int>(m_ghost_left.size()) * w, sr,
-                static_cast<int>(m_ghost_right.size()) * w, rl, nl * w, rr, nr * w);
+void Simulation::phaseGhostUpdateBegin() {
+  ScopedTimer timer(m_timers.comm);
+  m_exchange->beginGhostUpdate();
 }
 
-void Simulation::finishGhostRefresh() {
-  m_halo->finish();
-  const int n = m_system->nOwned();
-  const int nl = m_ghosts_from_left, nr = m_system->nTotal() - n - m_ghosts_from_left;
-  m_system->unpackGhostRefresh(0, n, nl);
-  m_system->unpackGhostRefresh(1, n + nl, nr);
-}
-
-StepCounts Simulation::reducePileLoad(const StepCounts& local) {
-  // The load is summed on the owner in global-id order: the same sum on any
-  // number of ranks. The step's integer counts travel in the same message as
-  // two records with negative ids (integers below 2^53 are exact in doubles).
-  const int owner = m_comm.size() - 1;
-  const std::vector<PileContribution> mine = m_system->pileContributions();
-  std::vector<double> flat;
-  flat.reserve(mine.size() * 4 + 8);
-  flat.insert(flat.end(),
-              {wordFromInt(-1), static_cast<double>(local.failures),
-               static_cast<double>(local.overflow), static_cast<double>(local.missing)});
-  flat.insert(flat.end(), {wordFromInt(-2), static_cast<double>(local.touching),
-                           static_cast<double>(local.failures_shear),
-                           static_cast<double>(local.failures_instant)});
-  for (const PileContribution& p : mine)
-    flat.insert(flat.end(), {wordFromInt(p.gid), p.fx, p.fy, p.mz});
-  const std::vector<double> all = m_comm.gatherv(flat, owner);
-  // The broadcast: the pile state, then the step's summed counts.
-  constexpr size_t kPileWords = 15;
-  enum : size_t { kFail = kPileWords, kOver, kMiss, kTouch, kShear, kInstant, kWords };
-  std::vector<double> state(kWords, 0.0);
-  if (m_comm.rank() == owner) {
-    StepCounts sum;
-    std::vector<PileContribution> c;
-    c.reserve(all.size() / 4);
-    for (size_t k = 0; k + 4 <= all.size(); k += 4) {
-      const int64_t g = intFromWord(all[k]);
-      if (g == -1) {
-        sum.failures += static_cast<int64_t>(all[k + 1]);
-        sum.overflow += static_cast<int64_t>(all[k + 2]);
-        sum.missing += static_cast<int64_t>(all[k + 3]);
-      } else if (g == -2) {
-        sum.touching += static_cast<int64_t>(all[k + 1]);
-        sum.failures_shear += static_cast<int64_t>(all[k + 2]);
-        sum.failures_instant += static_cast<int64_t>(all[k + 3]);
-      } else {
-        c.push_back({g, all[k + 1], all[k + 2], all[k + 3]});
-      }
-    }
-    std::sort(c.begin(), c.end(),
-              [](const PileContribution& a, const PileContribution& b) { return a.gid < b.gid; });
-    PileLoad load;
-    for (const PileContribution& p : c) {
-      load.fx += p.fx;
-      load.fy += p.fy;
-      load.mz += p.mz;
-    }
-    // At t = 0 only the load is taken; afterwards the second half kick of
-    // this step, then the first half kick and drift of the next.
-    m_pile.finishStep(load, m_step == 0 ? 0.0 : m_model.dt);
-    m_pile.beginStep(m_model.dt);
-    const std::vector<double> pile = m_pile.pack();
-    std::copy(pile.begin(), pile.end(), state.begin());
-    state[kFail] = static_cast<double>(sum.failures);
-    state[kOver] = static_cast<double>(sum.overflow);
-    state[kMiss] = static_cast<double>(sum.missing);
-    state[kTouch] = static_cast<double>(sum.touching);
-    state[kShear] = static_cast<double>(sum.failures_shear);
-    state[kInstant] = static_cast<double>(sum.failures_instant);
+void Simulation::phaseForces(bool update_in_flight) {
+  const StepParams sp = stepParams();
+  if (!update_in_flight) {
+    ScopedTimer timer(m_timers.compute);
+    m_system->computeForces(sp);
+    return;
   }
-  m_comm.broadcastSized(state, owner);
-  StepCounts total;
-  total.failures = static_cast<int64_t>(state[kFail]);
-  total.overflow = static_cast<int64_t>(state[kOver]);
-  total.missing = static_cast<int64_t>(state[kMiss]);
-  total.touching = static_cast<int64_t>(state[kTouch]);
-  total.failures_shear = static_cast<int64_t>(state[kShear]);
-  total.failures_instant = static_cast<int64_t>(state[kInstant]);
-  if (m_comm.rank() != owner)
-    m_pile.unpack(std::vector<double>(state.begin(), state.begin() + kPileWords));
-  return total;
+  {
+    ScopedTimer timer(m_timers.compute);
+    m_system->computeForces(sp, ForcePart::Interior);
+  }
+  {
+    ScopedTimer timer(m_timers.comm);  // what the Interior forces did not hide
+    m_exchange->finishGhostUpdate();
+  }
+  ScopedTimer timer(m_timers.compute);
+  m_system->computeForces(sp, ForcePart::Halo);
+}
+
+void Simulation::phaseCounts() {
+  ScopedTimer timer(m_timers.compute);
+  m_system->tallyCounts();
+}
+
+void Simulation::phasePile(double dt_finish) {
+  if (m_pile_on_backend) {
+    ScopedTimer timer(m_timers.compute);
+    m_system->advancePile(dt_finish, m_model.dt);
+    return;
+  }
+  std::vector<PileContribution> mine, all;
+  {
+    ScopedTimer timer(m_timers.compute);
+    mine = m_system->pileContributions();
+  }
+  {
+    ScopedTimer timer(m_timers.comm);
+    all = m_exchange->allgatherPile(mine);
+  }
+  // Summed in gid order: the same sum on any number of ranks, and every
+  // rank advances its own copy of the pile to the same bits.
+  ScopedTimer timer(m_timers.compute);
+  PileLoad load;
+  for (const PileContribution& p : all) {
+    load.fx += p.fx;
+    load.fy += p.fy;
+    load.mz += p.mz;
+  }
+  m_pile.finishStep(load, dt_finish);
+  m_pile.beginStep(m_model.dt);
+  m_system->setPileState(m_pile.state());
+}
+
+void Simulation::phaseKick() {
+  ScopedTimer timer(m_timers.compute);
+  m_system->kick(stepParams());
+}
+
+void Simulation::phaseSample() {
+  collectCounts();
+  checkGuard(true);
+  if (m_history) {
+    ScopedTimer timer(m_timers.io);
+    recordSample();
+  } else {
+    m_failures_since_sample = 0;
+  }
 }
 
 void Simulation::step() {
-  const double t0 = Communicator::wtime();
-  StepParams sp = stepParams();
-  const double t_old = time();
-  m_system->kickDrift(sp, iceSpeed(t_old + 0.5 * m_model.dt));
+  phaseKickDrift();
   ++m_step;
-  const double t1 = Communicator::wtime();
-  const double max_d2 = m_comm.maxAll(m_system->maxDisplacementSq());
-  const double half_skin = 0.5 * m_model.skin;
-  const double t2 = Communicator::wtime();
-  // Written so that a NaN displacement rebuilds too, where the guard stops it.
-  const bool rebuilding = !(max_d2 <= half_skin * half_skin) || m_force_rebuild;
+  const bool rebuilding = phaseRebuildCheck();
   // Between rebuilds the ghosts are refreshed; with several ranks the
   // Interior forces (particles that read no ghost) are computed while the
   // records travel, the Halo forces once they are in.
   const bool refresh = !rebuilding && m_comm.size() > 1;
-  const bool overlap = refresh && m_overlap_ghosts;
   if (rebuilding) {
     const bool rebalance = m_config.neighbor.rebalance_interval > 0 &&
                            m_step - m_last_rebalance >= m_config.neighbor.rebalance_interval;
     rebuild(rebalance);
+    m_next_check = m_step + 1;
   } else if (refresh) {
-    startGhostRefresh();
-    if (!overlap) finishGhostRefresh();
+    phaseGhostUpdateBegin();
+    if (!m_overlap_ghosts) {
+      ScopedTimer timer(m_timers.comm);
+      m_exchange->finishGhostUpdate();
+    }
   }
-  const double t3 = Communicator::wtime();
-  sp = stepParams();
-  double t_wait = 0.0;  // exposed refresh time inside the force phase
-  if (overlap) {
-    m_system->computeForces(sp, ForcePart::Interior);
-    const double ta = Communicator::wtime();
-    finishGhostRefresh();
-    t_wait = Communicator::wtime() - ta;
-    m_system->computeForces(sp, ForcePart::Halo);
-  } else {
-    m_system->computeForces(sp);
+  phaseForces(refresh && m_overlap_ghosts);
+  phaseCounts();
+  phasePile(m_model.dt);
+  phaseKick();
+  if (m_step % m_sample_every == 0) phaseSample();
+}
+
+void Simulation::collectCounts() {
+  StepCounts local;
+  {
+    ScopedTimer timer(m_timers.compute);
+    local = m_system->takeCounts();
   }
-  const StepCounts c = m_system->counts();
-  const double t4 = Communicator::wtime();
-  const StepCounts sums = reducePileLoad(c);
+  StepCounts sums;
+  {
+    ScopedTimer timer(m_timers.comm);
+    sums = m_exchange->sum(local);
+  }
   if (sums.missing > 0) {
     std::ostringstream os;
-    os << "step " << m_step << ": " << sums.missing
+    os << "by step " << m_step << ": " << sums.missing
        << " intact bonds have no partner on their rank (a particle moved further than the ghost "
           "width between rebuilds); increase neighbor.skin";
     throw CollectiveError(os.str());
@@ -417,28 +410,27 @@ void Simulation::step() {
   m_failures_instant_total += sums.failures_instant;
   m_overflow_total += sums.overflow;
   m_touching = sums.touching;
-  const double t5 = Communicator::wtime();
-  m_system->kick(sp);
-  const double t6 = Communicator::wtime();
-  m_timers.compute += (t1 - t0) + (t4 - t3 - t_wait) + (t6 - t5);
-  m_timers.comm += (t2 - t1) + (t5 - t4) + t_wait + (rebuilding ? 0.0 : t3 - t2);
-  if (m_step % m_sample_every == 0) checkGuard();
-  if (m_history && m_step % m_sample_every == 0) {
-    const double ti = Communicator::wtime();
-    recordSample();
-    m_timers.io += Communicator::wtime() - ti;
-  } else if (m_step % m_sample_every == 0) {
-    m_failures_since_sample = 0;
-  }
 }
 
-void Simulation::checkGuard() {
+void Simulation::syncPile() const {
+  if (m_pile_on_backend) m_pile.setState(m_system->readPileState());
+}
+
+void Simulation::checkGuard(bool timed) {
   // Relative to the drift speed, which sets the speeds of crushing; not
   // below 1 cm/s of it, so a sheet at rest (a test) may settle.
   constexpr double kMinReferenceSpeed = 0.01;
   const double limit =
       m_config.run.max_speed_factor * std::max(m_config.ice.speed, kMinReferenceSpeed);
-  const double worst2 = m_comm.maxAll(m_system->maxSpeedSq());
+  double mine = 0.0, worst2 = 0.0;
+  {
+    ScopedTimer timer(timed ? &m_timers.compute : nullptr);
+    mine = m_system->maxSpeedSq();
+  }
+  {
+    ScopedTimer timer(timed ? &m_timers.comm : nullptr);
+    worst2 = m_comm.maxAll(mine);
+  }
   if (worst2 <= limit * limit) return;
   // Rare: find the element on the rank that holds it, for the message.
   m_system->syncToHost();
@@ -467,6 +459,7 @@ void Simulation::checkGuard() {
 }
 
 HistorySample Simulation::sample() const {
+  syncPile();
   HistorySample s;
   s.time = time();
   const PileLoad& l = m_pile.load();
@@ -496,6 +489,7 @@ void Simulation::recordSample() {
 
 void Simulation::progressLine(double wall_start, int64_t step_start) {
   if (!m_comm.isRoot()) return;
+  syncPile();
   const double wall = Communicator::wtime() - wall_start;
   const int64_t done = m_step - step_start;
   const double sps = wall > 0 ? static_cast<double>(done) / wall : 0.0;
@@ -524,6 +518,9 @@ void Simulation::run() {
       next_progress = Communicator::wtime() + m_config.output.progress_seconds;
     }
   }
+  // The tallies since the last sample (the summary and the overflow
+  // warning below read them).
+  collectCounts();
   if (m_history) m_history->flush();
   if (m_opt.progress) {
     progressLine(wall_start, step_start);

@@ -11,6 +11,7 @@
 #include "icedem/kernels/neighbors.hpp"
 #include "icedem/kernels/step_params.hpp"
 #include "icedem/particle_store.hpp"
+#include "icedem/physics/pile_motion.hpp"
 
 namespace icedem {
 
@@ -71,9 +72,36 @@ class ParticleSystem {
   /// Largest squared speed of an owned particle; +infinity where a velocity
   /// is not finite (the run-time guard, physics.md §2).
   virtual double maxSpeedSq();
+  /// Largest AllowanceOverrun of an owned particle (-infinity for none): how
+  /// far the worst is past its rebuild allowance at half skin `half_skin`.
+  virtual double maxAllowanceOverrun(double half_skin);
+  /// This step's counts (after computeForces).
   virtual StepCounts counts();
+  /// Adds this step's counts to the backend's tally (on the GPU a launch:
+  /// nothing comes to the host); `touching` is this step's, not a sum.
+  virtual void tallyCounts();
+  /// The tally since the last take, and a fresh one (on the GPU the one
+  /// read back: at history samples, checkpoints and the end of a run);
+  /// `touching` stays (the last step's).
+  virtual StepCounts takeCounts();
   /// Loads on the pile of the touching particles, sorted by gid.
   virtual std::vector<PileContribution> pileContributions();
+
+  // --- The pile, in the backend's memory (StepParams::pile points at it).
+  /// Where the pile's state lives for the kernels (device memory on the GPU).
+  virtual const PileState* pileState() { return &m_pile; }
+  /// Replaces the backend's pile state (the host advanced it: several ranks).
+  virtual void setPileState(const PileState& s) { m_pile = s; }
+  /// The backend's pile state, on the host (on the GPU a copy back).
+  virtual PileState readPileState() { return m_pile; }
+  /// True when the owned particles are in ascending gid order (as of the
+  /// last buildNeighbors): then their local order is the gid order of the
+  /// pile load's sum, and advancePile may do it here.
+  bool ownedInGidOrder() const { return m_owned_in_gid_order; }
+  /// One rank: sums this step's pile load over the touching particles (in
+  /// local order, which ownedInGidOrder() makes the gid order) and advances
+  /// the backend's pile (AdvancePile, one thread; on the GPU it stays there).
+  virtual void advancePile(double dt_finish, double dt_begin);
 
   /// After migration and ghost exchange: gid map, bond partners, cell grid,
   /// neighbour lists (cutoff 2r + skin) and rebuild allowances. Returns
@@ -136,6 +164,10 @@ class ParticleSystem {
   std::vector<int32_t> m_halo_mark, m_interior_mark;      ///< MarkHaloDependent, per owned particle
   std::vector<int32_t> m_part_list[2];                    ///< Interior, Halo particles (ascending)
   std::vector<double> m_refresh_out[2], m_refresh_in[2];  ///< ghost refresh, per side
+  StepCounts m_tally;                                     ///< tallyCounts since takeCounts
+  PileState m_pile{};                                     ///< the pile (pileState())
+  std::vector<int32_t> m_touching;                        ///< advancePile's list
+  bool m_owned_in_gid_order = false;                      ///< at the last buildNeighbors
 };
 
 }  // namespace icedem

@@ -1,10 +1,10 @@
 #pragma once
 /// \file simulation.hpp
 /// One run: the ice sheet of one rank's slab, the pile, the communication
-/// objects and the step loop of design.md:
-///   kick (half) -> drift -> [rebuild due? migrate; ghosts; cells] or update
-///   ghosts -> forces -> pile load to its owner -> advance pile -> broadcast
-///   -> kick (half) -> history / snapshot / checkpoint when due.
+/// object and the step loop of design.md, as named phases (step()):
+///   kick (half) + drift -> rebuild check (when due) -> rebuild (migrate,
+///   ghosts, cells) or ghost update -> forces -> counts -> pile -> kick (half)
+///   -> samples (counts, guard, history) -> hooks (snapshot, checkpoint).
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "icedem/comm/communicator.hpp"
-#include "icedem/comm/halo_exchange.hpp"
+#include "icedem/comm/slab_communicator.hpp"
 #include "icedem/comm/slab_decomposition.hpp"
 #include "icedem/config.hpp"
 #include "icedem/hcp_lattice.hpp"
@@ -28,6 +28,9 @@ struct RunOptions {
   std::string out_dir = "out";
   bool write_history = true;
   bool progress = true;
+  /// Tests: the rebuild check at every step (the reference the batched
+  /// checks are compared with); results are the same either way.
+  bool check_rebuild_every_step = false;
 };
 
 /// An error every rank detected the same way at the same step (the run-time
@@ -39,10 +42,14 @@ class CollectiveError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Wall-clock split of the step loop [s], for benchmarks.
+/// Wall-clock split of the step loop [s], for benchmarks: each phase of the
+/// step adds to one (ScopedTimer). `comm` is time in messages between ranks
+/// only; on a GPU the waits for the device fall in the phase that reads a
+/// result back (compute), so one rank shows no communication.
 struct StepTimers {
   double compute = 0, comm = 0, rebuild = 0, io = 0;
   int64_t rebuilds = 0, migrated = 0;
+  int64_t checks = 0;  ///< rebuild checks that found no rebuild due (the others are rebuilds)
 };
 
 class Simulation {
@@ -61,7 +68,12 @@ class Simulation {
   const ModelParameters& model() const { return m_model; }
   const HcpLattice& lattice() const { return m_lattice; }
   ParticleSystem& particles() { return *m_system; }
-  Pile& pile() { return m_pile; }
+  /// The pile (a copy brought up to date from the backend where a rank
+  /// advances it there; changes to it do not reach the backend).
+  const Pile& pile() const {
+    syncPile();
+    return m_pile;
+  }
   const Communicator& comm() const { return m_comm; }
   SlabDecomposition& decomposition() { return *m_decomp; }
   double time() const { return static_cast<double>(m_step) * m_model.dt; }
@@ -71,7 +83,15 @@ class Simulation {
   const StepTimers& timers() const { return m_timers; }
   /// Busiest rank's cost over the mean, measured at the last rebuild.
   double imbalance() const { return m_imbalance; }
+  /// The history row of now; the counts in it are those of the last
+  /// history sample (or collectCounts).
   HistorySample sample() const;
+  /// Reads the backend's count tallies and sums them over the ranks
+  /// (collective): the failure totals, the pile contacts and the overflow
+  /// total are current afterwards. Done at every history sample, at the end
+  /// of run() and before a checkpoint. Throws CollectiveError on every rank
+  /// when an intact bond lost its partner since the last collection.
+  void collectCounts();
 
   /// Far-field ice speed V(t) with its linear ramp [m/s] (physics.md §7).
   double iceSpeed(double t) const;
@@ -107,27 +127,39 @@ class Simulation {
   void addIoTime(double seconds) { m_timers.io += seconds; }
 
  private:
+  // The phases of step(), in order.
+  void phaseKickDrift();
+  /// True when the lists must be rebuilt; between checks (rebuildCheckDue)
+  /// false without looking.
+  bool phaseRebuildCheck();
+  void phaseGhostUpdateBegin();
+  /// The forces; with a ghost update in flight, the Interior part first,
+  /// then its finish, then the Halo part.
+  void phaseForces(bool update_in_flight);
+  void phaseCounts();
+  /// The pile's load and its step (dt_finish: its second half kick, 0 at
+  /// t = 0): on the backend for one rank whose particles are in gid order,
+  /// else from the pile message.
+  void phasePile(double dt_finish);
+  void phaseKick();
+  void phaseSample();
+
   void rebuild(bool rebalance);
-  void migrate();
   /// The neighbour build's parameters at the current cuts.
   NeighborBuild neighborBuild() const;
   /// Ghosts sent to a neighbour rank: particles within this of the cut, what
   /// any pair evaluation before the next rebuild can read [m].
   double ghostWidth() const { return m_model.cutoff; }
-  void exchangeGhosts();
-  /// The per-step ghost refresh between rebuilds, in two halves: start packs
-  /// the records of m_ghost_left/right and posts the exchange, finish waits
-  /// for it and unpacks. Between them the Interior forces are computed.
-  void startGhostRefresh();
-  void finishGhostRefresh();
+  /// Steps from a rebuild check to the next one (rebuild check bound in
+  /// simulation.cpp): 1 (every step) up to kMaxCheckInterval.
+  int64_t checkInterval(const RebuildCheck& c) const;
   StepParams stepParams() const;
-  /// Gathers the pile load and this step's counts to the pile's owner, which
-  /// advances the pile and broadcasts its state with the summed counts.
-  StepCounts reducePileLoad(const StepCounts& local);
   /// The run-time guard (physics.md §2): throws CollectiveError on every
   /// rank when an owned element is faster than run.max_speed_factor x
-  /// ice.speed or its velocity is not finite.
-  void checkGuard();
+  /// ice.speed or its velocity is not finite. `timed`: adds to the timers.
+  void checkGuard(bool timed);
+  /// Brings m_pile up to date from the backend where the backend advances it.
+  void syncPile() const;
   void recordSample();
   void progressLine(double wall_start, int64_t step_start);
 
@@ -138,7 +170,8 @@ class Simulation {
   HcpLattice m_lattice;
   std::unique_ptr<SlabDecomposition> m_decomp;
   std::unique_ptr<ParticleSystem> m_system;
-  Pile m_pile;
+  mutable Pile m_pile;  ///< current unless m_pile_on_backend (then after syncPile)
+  std::unique_ptr<SlabCommunicator> m_exchange;
   std::unique_ptr<HistoryWriter> m_history;
   std::vector<StepHook> m_hooks;
 
@@ -155,12 +188,9 @@ class Simulation {
   bool m_force_rebuild = false;
   bool m_restored = false;
   double m_imbalance = 1.0;
-  std::vector<int32_t> m_ghost_left, m_ghost_right;  ///< owned indices sent as ghosts
-  int m_ghosts_from_left = 0;
-  /// A rebuild's ghost records to and from the left and right neighbours,
-  /// kept between rebuilds so they allocate only when the counts grow.
-  std::vector<double> m_ghost_to_l, m_ghost_to_r, m_ghost_from_l, m_ghost_from_r;
-  std::unique_ptr<HaloExchange> m_halo;  ///< the per-step refresh in flight
+  /// The backend advances the pile (one rank, owned particles in gid order).
+  bool m_pile_on_backend = false;
+  int64_t m_next_check = 0;  ///< step of the next rebuild check
   /// Interior forces while the refresh travels; off where ranks share a
   /// GPU. ICEDEM_GHOST_OVERLAP=0 or 1 decides (measurements; the results
   /// are the same bit for bit either way).

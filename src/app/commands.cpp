@@ -643,10 +643,12 @@ int commandBench(const CommandOptions& o, const Communicator& comm) {
         static_cast<double>(sim.lattice().count()) * static_cast<double>(o.bench_steps) / wall;
     std::printf("case %s: %lld particles, %d ranks, %ld steps in %.3f s\n", c.case_.name.c_str(),
                 static_cast<long long>(sim.lattice().count()), comm.size(), o.bench_steps, wall);
-    std::printf("rank 0 time: compute %.3f s, communication %.3f s, rebuilds %.3f s (%lld)\n",
-                after.compute - before.compute, after.comm - before.comm,
-                after.rebuild - before.rebuild,
-                static_cast<long long>(after.rebuilds - before.rebuilds));
+    std::printf(
+        "rank 0 time: compute %.3f s, communication %.3f s, rebuilds %.3f s (%lld), %lld rebuild "
+        "checks\n",
+        after.compute - before.compute, after.comm - before.comm, after.rebuild - before.rebuild,
+        static_cast<long long>(after.rebuilds - before.rebuilds),
+        static_cast<long long>(after.checks - before.checks));
     std::printf("load imbalance (busiest rank / mean): %.3f\n", sim.imbalance());
     std::printf("particle-steps/s: %.4g\n", ps);
   }

@@ -102,10 +102,6 @@ void Communicator::broadcast(std::vector<double>& v, int root) const {
   if (n > 0) MPI_Bcast(v.data(), static_cast<int>(n), MPI_DOUBLE, root, MPI_COMM_WORLD);
 }
 
-void Communicator::broadcastSized(std::vector<double>& v, int root) const {
-  if (!v.empty()) MPI_Bcast(v.data(), static_cast<int>(v.size()), MPI_DOUBLE, root, MPI_COMM_WORLD);
-}
-
 void Communicator::broadcast(std::string& s, int root) const {
   int64_t n = static_cast<int64_t>(s.size());
   MPI_Bcast(&n, 1, MPI_INT64_T, root, MPI_COMM_WORLD);
@@ -128,6 +124,21 @@ std::vector<double> Communicator::gatherv(const std::vector<double>& local, int 
   }
   MPI_Gatherv(local.data(), n, MPI_DOUBLE, out.data(), counts.data(), displs.data(), MPI_DOUBLE,
               root, MPI_COMM_WORLD);
+  return out;
+}
+
+std::vector<double> Communicator::allgatherv(const std::vector<double>& local) const {
+  int n = static_cast<int>(local.size());
+  std::vector<int> counts(static_cast<size_t>(m_size), 0), displs(static_cast<size_t>(m_size), 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  int total = 0;
+  for (int r = 0; r < m_size; ++r) {
+    displs[static_cast<size_t>(r)] = total;
+    total += counts[static_cast<size_t>(r)];
+  }
+  std::vector<double> out(static_cast<size_t>(total));
+  MPI_Allgatherv(local.data(), n, MPI_DOUBLE, out.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                 MPI_COMM_WORLD);
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include "icedem/kernels/integrate.hpp"
 #include "icedem/kernels/neighbors.hpp"
 #include "icedem/kernels/pack.hpp"
+#include "icedem/kernels/pile_update.hpp"
 
 namespace icedem {
 
@@ -62,6 +63,15 @@ double ParticleSystem::maxDisplacementSq() {
 
 double ParticleSystem::maxSpeedSq() { return maxOverOwned<SpeedSq>(m_host.view(), m_scratch); }
 
+double ParticleSystem::maxAllowanceOverrun(double half_skin) {
+  ParticleView v = m_host.view();
+  m_scratch.resize(static_cast<size_t>(v.n_owned));
+  forEachHost(v.n_owned, AllowanceOverrun{v, half_skin * half_skin, m_scratch.data()});
+  double m = -HUGE_VAL;
+  for (double d : m_scratch) m = std::max(m, d);
+  return m;
+}
+
 StepCounts ParticleSystem::counts() {
   StepCounts c;
   const int n = m_host.nOwned();
@@ -75,6 +85,33 @@ StepCounts ParticleSystem::counts() {
     c.touching += m_host.pile_touch[static_cast<size_t>(i)];
   }
   return c;
+}
+
+void ParticleSystem::tallyCounts() {
+  const StepCounts c = counts();
+  m_tally.failures += c.failures;
+  m_tally.failures_shear += c.failures_shear;
+  m_tally.failures_instant += c.failures_instant;
+  m_tally.overflow += c.overflow;
+  m_tally.missing += c.missing;
+  m_tally.touching = c.touching;
+}
+
+StepCounts ParticleSystem::takeCounts() {
+  const StepCounts c = m_tally;
+  m_tally = StepCounts{};
+  m_tally.touching = c.touching;  // a state, not a sum: a second take sees it too
+  return c;
+}
+
+void ParticleSystem::advancePile(double dt_finish, double dt_begin) {
+  m_touching.clear();
+  const int n = m_host.nOwned();
+  for (int i = 0; i < n; ++i)
+    if (m_host.pile_touch[static_cast<size_t>(i)]) m_touching.push_back(i);
+  const int count = static_cast<int>(m_touching.size());
+  forEachHost(1,
+              AdvancePile{m_host.view(), m_touching.data(), &count, &m_pile, dt_finish, dt_begin});
 }
 
 std::vector<PileContribution> ParticleSystem::pileContributions() {
@@ -136,6 +173,9 @@ int64_t ParticleSystem::buildNeighbors(const NeighborBuild& nb) {
   forEachHost(v.n_owned, MarkHaloDependent{v, m_halo_mark.data(), m_interior_mark.data()});
   for (std::vector<int32_t>& l : m_part_list) l.clear();
   for (size_t i = 0; i < no; ++i) m_part_list[m_halo_mark[i]].push_back(static_cast<int32_t>(i));
+  m_owned_in_gid_order = true;
+  for (int i = 1; i < v.n_owned && m_owned_in_gid_order; ++i)
+    m_owned_in_gid_order = v.gid[i - 1] < v.gid[i];
   int64_t over = 0;
   for (int i = 0; i < v.n_owned; ++i) over += v.overflow[i];
   return over;

@@ -283,6 +283,9 @@ double checkpointBytes(int64_t particles) {
 
 std::string CheckpointWriter::write(Simulation& sim) {
   const double t0 = Communicator::wtime();
+  // The failure totals of the checkpoint are those of this step (the
+  // backends tally counts between history samples).
+  sim.collectCounts();
   ParticleSystem& ps = sim.particles();
   ps.syncToHost();
   ParticleStore& h = ps.host();

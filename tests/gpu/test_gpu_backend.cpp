@@ -295,6 +295,9 @@ TEST(CpuVsGpu, AgreeBeforeTheFirstBondFails) {
   for (int64_t k = 0; k < max_steps; ++k) {
     cpu.step();
     gpu.step();
+    // The counts every step (a run reads them at history samples only).
+    cpu.collectCounts();
+    gpu.collectCounts();
     if (cpu.failuresTotal() > 0 && first_fail_cpu < 0) first_fail_cpu = cpu.stepIndex();
     if (gpu.failuresTotal() > 0 && first_fail_gpu < 0) first_fail_gpu = gpu.stepIndex();
     if (first_fail_cpu >= 0 || first_fail_gpu >= 0) break;
@@ -310,10 +313,12 @@ TEST(CpuVsGpu, AgreeBeforeTheFirstBondFails) {
   for (int k = 0; k < 2000 && (first_fail_cpu < 0 || first_fail_gpu < 0); ++k) {
     if (first_fail_cpu < 0) {
       cpu.step();
+      cpu.collectCounts();
       if (cpu.failuresTotal() > 0) first_fail_cpu = cpu.stepIndex();
     }
     if (first_fail_gpu < 0) {
       gpu.step();
+      gpu.collectCounts();
       if (gpu.failuresTotal() > 0) first_fail_gpu = gpu.stepIndex();
     }
   }

@@ -135,6 +135,10 @@ TEST(Checkpoint, RestoredRunContinuesExactly) {
   for (int k = 0; k < 400; ++k) {
     ref.step();
     again.step();
+    // sample()'s counts are those of the last collection (each history
+    // sample's): collected every step here to compare every step.
+    ref.collectCounts();
+    again.collectCounts();
     mismatches += !sameBits(ref.sample(), again.sample());
   }
   EXPECT_EQ(mismatches, 0);

@@ -128,5 +128,6 @@ TEST(EnergyConservation, UndampedBondedBlockDoesNotDrift) {
   EXPECT_LT(std::fabs(last - first), 1e-3 * e0);
   // Bounded: the instantaneous energy stays within 10 % of E0 (observed 0.5 %).
   EXPECT_LT(hi - lo, 0.1 * e0);
+  sim.collectCounts();  // the tallies since the last history sample
   EXPECT_EQ(sim.failuresTotal(), 0);
 }

@@ -38,9 +38,8 @@ Config demoCase(const std::vector<std::string>& overrides = {}) {
 }
 
 /// The per-run fields of Simulation::stepParams() (private there) from the
-/// same ModelParameters, for a pair in free space: no gravity, the pile 1 km
-/// away (pile_active is left as value-initialised: the pile is not
-/// evaluated either way).
+/// same ModelParameters, for a pair in free space: no gravity, a fixed pile
+/// 1 km away.
 StepParams freeSpaceParams(const Config& c, const ModelParameters& m) {
   StepParams s{};
   s.dt = m.dt;
@@ -51,16 +50,20 @@ StepParams freeSpaceParams(const Config& c, const ModelParameters& m) {
   s.ice_contact = m.ice_contact;
   s.pile_contact = m.pile_contact;
   s.bond = m.bond;
-  s.hybrid = c.bond.model == FailureModel::Hybrid ? 1 : 0;
+  s.failure = c.bond.model == FailureModel::Hybrid ? FailureLaw::Hybrid : FailureLaw::MohrCoulomb;
   s.mohr_coulomb = m.mohr_coulomb;
   s.hybrid_failure = m.hybrid;
   s.water = m.water;
   s.boundary_kn = m.boundary_kn;
   s.boundary_cn = m.boundary_cn;
-  s.cutoff = m.cutoff;
   s.ice_speed = 0.0;
   s.current_speed = 0.0;
-  s.pile = PileKinematics{1.0e3, 1.0e3, 0.0, 0.0, 0.0, 0.0, m.pile_radius};
+  // Static: the StepParams point at it (as at the backend's pile).
+  static PileState far{};
+  far.fixed = 1;
+  far.x0 = far.y0 = 1.0e3;
+  far.radius = m.pile_radius;
+  s.pile = &far;
   return s;
 }
 

@@ -44,11 +44,11 @@ class Communicator {
   bool anyAll(bool flag) const;
   std::vector<double> allgather(double v) const;
   void broadcast(std::vector<double>& v, int root) const;
-  /// Broadcast of a buffer every rank has already sized (one message).
-  void broadcastSized(std::vector<double>& v, int root) const;
   void broadcast(std::string& s, int root) const;
   /// Gathers variable-length double buffers to `root` (concatenated in rank order).
   std::vector<double> gatherv(const std::vector<double>& local, int root) const;
+  /// Every rank's variable-length buffer to every rank (concatenated in rank order).
+  std::vector<double> allgatherv(const std::vector<double>& local) const;
   /// Sends send[r] to rank r; returns what every rank sent here, in rank order.
   std::vector<double> alltoallv(const std::vector<std::vector<double>>& send) const;
   /// Exchanges with the left (rank-1) and right (rank+1) neighbours; a side

@@ -141,8 +141,9 @@ struct BondForceSum {
       BondState st = was;
       const BondLoad L = parallelBond(s.bond, q.n, q.dist, q.v_rel, q.w_rel, st, s.dt, q.spin_n);
       const int failure =
-          s.hybrid ? s.hybrid_failure.update(st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s)
-                   : s.mohr_coulomb.failure(L.sigma, L.tau, L.sigma_c);
+          s.failure == FailureLaw::Hybrid
+              ? s.hybrid_failure.update(st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s)
+              : s.mohr_coulomb.failure(L.sigma, L.tau, L.sigma_c);
       storeBond(p, slot, was, st);
       if (failure != kFailNone) {
         // Irreversible; counted once, by the lower gid, with its cause.
@@ -250,11 +251,12 @@ struct ContactForceSum {
     // 3. The pile (physics.md §8).
     double pfx = 0.0, pfy = 0.0, pmz = 0.0;
     int touch = 0;
-    if (s.pile_active) {
-      const PileGap g = pileGap(s.pile, xi, r);
+    {
+      const PileKinematics pile = pileKinematics(*s.pile);
+      const PileGap g = pileGap(pile, xi, r);
       Vec3 ds{p.pds_x[i], p.pds_y[i], p.pds_z[i]};
       if (g.overlap > 0.0) {
-        const PileContactLoad L = pileContact(s.pile_contact, s.pile, g, xi, r, vi, wi, ds, s.dt);
+        const PileContactLoad L = pileContact(s.pile_contact, pile, g, xi, r, vi, wi, ds, s.dt);
         f += L.force;
         t += L.torque;
         pfx = L.on_pile.x;

@@ -62,6 +62,20 @@ struct DisplacementSq {
   }
 };
 
+/// How far a particle is past its rebuild allowance: |x - x_build| -
+/// sqrt(h^2 + slack2), h the half skin (negative: the distance it may still
+/// move before a rebuild is due). The largest over the particles is the
+/// room of the rebuild check bound (Simulation::checkInterval).
+struct AllowanceOverrun {
+  ParticleView p;
+  double half_skin2;
+  double* out;
+  ICEDEM_HD void operator()(int i) const {
+    const double dx = p.x[i] - p.xr[i], dy = p.y[i] - p.yr[i], dz = p.z[i] - p.zr[i];
+    out[i] = sqrt(dx * dx + dy * dy + dz * dz) - sqrt(half_skin2 + p.slack2[i]);
+  }
+};
+
 /// Squared speed of a particle for the run-time guard (physics.md §2): a
 /// non-finite velocity reads as +infinity, so a maximum finds it.
 struct SpeedSq {

@@ -8,9 +8,12 @@
 #include "icedem/physics/hydro.hpp"
 #include "icedem/physics/mohr_coulomb_failure.hpp"
 #include "icedem/physics/parallel_bond.hpp"
-#include "icedem/physics/pile_contact.hpp"
+#include "icedem/physics/pile_motion.hpp"
 
 namespace icedem {
+
+/// The bond failure law a run uses (bond.model).
+enum class FailureLaw : int { MohrCoulomb, Hybrid };
 
 struct StepParams {
   double dt;       ///< time step [s]
@@ -21,18 +24,19 @@ struct StepParams {
   ContactLaw ice_contact;
   ContactLaw pile_contact;
   BondLaw bond;
-  int hybrid;  ///< 1: HybridFractureFailure, 0: MohrCoulombFailure
+  FailureLaw failure;
   MohrCoulombFailure mohr_coulomb;
   HybridFractureFailure hybrid_failure;
   WaterLaw water;
   double boundary_kn;  ///< boundary-row spring [N/m]
   double boundary_cn;  ///< boundary-row damper [N s/m]
-  double cutoff;       ///< neighbour cutoff [m]
   // Per step:
   double ice_speed;      ///< prescribed far-field speed V(t) [m/s] at the kick's time
   double current_speed;  ///< water current uw along x [m/s]
-  PileKinematics pile;   ///< pile at this step's force evaluation
-  int pile_active;       ///< 0: no pile in the case
+  /// The pile, in the backend's memory (device memory on the GPU): its
+  /// kinematics at this step's force evaluation are pileKinematics(*pile).
+  /// A pointer, so that a pile advanced on the device needs no upload.
+  const PileState* pile;
 };
 
 }  // namespace icedem
