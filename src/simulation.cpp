@@ -399,9 +399,9 @@ void Simulation::collectCounts() {
   }
   if (sums.missing > 0) {
     std::ostringstream os;
-    os << "by step " << m_step << ": " << sums.missing
-       << " intact bonds have no partner on their rank (a particle moved further than the ghost "
-          "width between rebuilds); increase neighbor.skin";
+    os << "by step " << m_step << ": intact bonds found no partner on their rank " << sums.missing
+       << " times since the last history sample (a particle moved further than the ghost width "
+          "between rebuilds); increase neighbor.skin";
     throw CollectiveError(os.str());
   }
   m_failures_total += sums.failures;

@@ -129,8 +129,8 @@ class Simulation {
  private:
   // The phases of step(), in order.
   void phaseKickDrift();
-  /// True when the lists must be rebuilt; between checks (rebuildCheckDue)
-  /// false without looking.
+  /// True when the lists must be rebuilt; before the step of the next check
+  /// (m_next_check) false without looking.
   bool phaseRebuildCheck();
   void phaseGhostUpdateBegin();
   /// The forces; with a ghost update in flight, the Interior part first,

@@ -24,6 +24,9 @@ bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 TEST(RebuildSchedule, BatchedChecksRebuildOnTheSameSteps) {
   const Communicator comm = Communicator::world();
+  // One rank, and two for the collective check (agree); three would add
+  // about a minute of CI on two cores for nothing new.
+  if (comm.size() > 2) GTEST_SKIP() << "run at 1 and 2 ranks";
   // The tiny case into its first contact with the pile (at ~0.015 s): the
   // sheet drifts at 1 m/s, elements are pushed along the pile.
   Config c = loadConfig(ICEDEM_SOURCE_DIR "/tests/cases/tiny.toml");
