@@ -68,6 +68,7 @@ Simulation::Simulation(const Config& c, const Communicator& comm, RunOptions opt
   const double axis_x = m_lattice.xMax() + m_model.radius + gap + m_model.pile_radius;
   const double axis_y = c.pile.y >= 0.0 ? c.pile.y : m_lattice.yCentre();
   m_pile = Pile(m_model, axis_x, axis_y);
+  if (c.ice.feed) m_feed = std::make_unique<IceFeed>(m_config, m_model, m_lattice, axis_x, axis_y);
   m_sample_every = std::max<int64_t>(1, std::llround(c.output.history_interval / m_model.dt));
 }
 
@@ -113,6 +114,15 @@ void Simulation::restoreState(int64_t step, int64_t failures_total, int64_t fail
   m_system->setPileState(m_pile.state());
   if (static_cast<int>(cuts.size()) == m_comm.size() + 1) m_decomp->setCuts(cuts);
   m_restored = true;
+}
+
+void Simulation::restoreFeed(const FeedState& f) {
+  if (!m_feed)
+    throw std::runtime_error(
+        "the checkpoint was written by a run with ice.feed = true; this case has ice.feed = "
+        "false: set ice.feed = true to continue it");
+  m_feed->restore(f);
+  m_system->growGidSpace(m_feed->gidCount());
 }
 
 void Simulation::setup() {
@@ -184,6 +194,9 @@ void Simulation::rebuild(bool rebalance) {
     m_decomp->rebalance(m_comm, m_system->ownedX(), cost.data(), n);
     m_last_rebalance = m_step;
   }
+  // Endless ice (physics.md §10): the due column and the clearing, then the
+  // migration places the new elements like any other.
+  if (m_feed && m_feed->due()) m_feed->feed(*m_system, *m_decomp, m_comm, iceSpeed(time()));
   m_timers.migrated += m_exchange->migrate();
   // A neighbour needs every particle within the ghost width of the cut:
   // what any pair evaluation before the next rebuild can read (cutoff 2r +
@@ -362,6 +375,14 @@ void Simulation::phaseSample() {
 void Simulation::step() {
   phaseKickDrift();
   ++m_step;
+  if (m_feed) {
+    // Endless ice: the feed drifts with the boundary rows (V at mid-step);
+    // a due column rebuilds.
+    ScopedTimer timer(m_timers.compute);
+    const double t_old = static_cast<double>(m_step - 1) * m_model.dt;
+    m_feed->advance(m_model.dt * iceSpeed(t_old + 0.5 * m_model.dt));
+    if (m_feed->due()) m_force_rebuild = true;
+  }
   const bool rebuilding = phaseRebuildCheck();
   // Between rebuilds the ghosts are refreshed; with several ranks the
   // Interior forces (particles that read no ghost) are computed while the
@@ -479,6 +500,12 @@ HistorySample Simulation::sample() const {
   s.bond_failures_shear_total = m_failures_shear_total;
   s.bond_failures_instant_total = m_failures_instant_total;
   s.pile_contacts = m_touching;
+  s.particles = particleCount();
+  if (m_feed) {
+    s.particles_fed_total = m_feed->state().fed;
+    s.particles_removed_total = m_feed->state().removed;
+    s.removed_mass_total = static_cast<double>(m_feed->state().removed) * m_model.mass;
+  }
   return s;
 }
 
@@ -498,7 +525,7 @@ void Simulation::progressLine(double wall_start, int64_t step_start) {
   std::printf(
       "t = %.4f / %.4f s (%5.1f%%) | %.0f steps/s | %.3g particle-steps/s | ETA %s | bonds "
       "broken %lld | Fx %.4g kN | contacts %lld | imbalance %.3f\n",
-      time(), t_end, 100.0 * time() / t_end, sps, sps * static_cast<double>(m_lattice.count()),
+      time(), t_end, 100.0 * time() / t_end, sps, sps * static_cast<double>(particleCount()),
       formatDuration(eta).c_str(), static_cast<long long>(m_failures_total),
       m_pile.load().fx / 1000.0, static_cast<long long>(m_touching), m_imbalance);
   std::fflush(stdout);
