@@ -237,4 +237,26 @@ ModelParameters deriveModel(const Config& c) {
   return p;
 }
 
+StepParams runStepParams(const Config& c, const ModelParameters& m) {
+  StepParams s{};
+  s.dt = m.dt;
+  s.radius = m.radius;
+  s.mass = m.mass;
+  s.inertia = m.inertia;
+  s.gravity = m.water.gravity;
+  s.ice_contact = m.ice_contact;
+  s.pile_contact = m.pile_contact;
+  s.bond = m.bond;
+  s.failure = c.bond.model == FailureModel::Hybrid ? FailureLaw::Hybrid : FailureLaw::MohrCoulomb;
+  s.mohr_coulomb = m.mohr_coulomb;
+  s.hybrid_failure = m.hybrid;
+  s.water = m.water;
+  s.boundary_kn = m.boundary_kn;
+  s.boundary_cn = m.boundary_cn;
+  s.ice_speed = 0.0;
+  s.current_speed = 0.0;
+  s.pile = nullptr;
+  return s;
+}
+
 }  // namespace icedem

@@ -8,6 +8,7 @@
 
 #include "icedem/config.hpp"
 #include "icedem/damped_stability.hpp"
+#include "icedem/kernels/step_params.hpp"
 #include "icedem/physics/contact.hpp"
 #include "icedem/physics/hybrid_fracture_failure.hpp"
 #include "icedem/physics/hydro.hpp"
@@ -57,5 +58,11 @@ struct ModelParameters {
 
 /// Derives and validates; throws ConfigError.
 ModelParameters deriveModel(const Config& c);
+
+/// The step's parameters that hold for the whole run (every law, the sizes,
+/// the boundary springs); the caller sets what changes with time or lives in
+/// the backend: ice_speed, current_speed and the pile pointer. The one place
+/// these fields are filled (the run, the lab's rig and the force-sum tests).
+StepParams runStepParams(const Config& c, const ModelParameters& m);
 
 }  // namespace icedem

@@ -38,27 +38,17 @@ LabRig::LabRig(const Config& case_config, int nx, int ny, int nz)
   // Simulation::stepParams with the sea taken away: no gravity, buoyancy,
   // drag or pile; no boundary rows (none are built).
   StepParams& s = m_params;
-  s.dt = m_model.dt;
-  s.radius = m_model.radius;
-  s.mass = m_model.mass;
-  s.inertia = m_model.inertia;
+  s = runStepParams(m_config, m_model);
   s.gravity = 0.0;
-  s.ice_contact = m_model.ice_contact;
-  s.pile_contact = m_model.pile_contact;
-  s.bond = m_model.bond;
-  s.hybrid = m_config.bond.model == FailureModel::Hybrid ? 1 : 0;
-  s.mohr_coulomb = m_model.mohr_coulomb;
-  s.hybrid_failure = m_model.hybrid;
-  s.water = m_model.water;
   s.water.gravity = 0.0;
   s.water.drag = 0.0;
   s.water.drag_moment = 0.0;
-  s.boundary_kn = m_model.boundary_kn;
-  s.boundary_cn = m_model.boundary_cn;
-  s.cutoff = m_model.cutoff;
-  s.ice_speed = 0.0;
-  s.current_speed = 0.0;
-  s.pile_active = 0;
+  // A fixed pile 1 km away: no specimen element ever reaches it.
+  m_far_pile = PileState{};
+  m_far_pile.fixed = 1;
+  m_far_pile.x0 = m_far_pile.y0 = 1.0e3;
+  m_far_pile.radius = m_model.pile_radius;
+  s.pile = &m_far_pile;
 
   constexpr double inf = std::numeric_limits<double>::infinity();
   m_build.cutoff = m_model.cutoff;

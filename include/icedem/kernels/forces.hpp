@@ -137,7 +137,7 @@ ICEDEM_HD ICEDEM_PAIR_INLINE BondStep stepBond(const ParticleView& p, const Step
   r.was = loadBond(p, slot);
   r.st = r.was;
   const BondLoad L = parallelBond(s.bond, q.n, q.dist, q.v_rel, q.w_rel, r.st, s.dt, q.spin_n);
-  r.failure = s.hybrid
+  r.failure = s.failure == FailureLaw::Hybrid
                   ? s.hybrid_failure.update(r.st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s)
                   : s.mohr_coulomb.failure(L.sigma, L.tau, L.sigma_c);
   if (r.failure == kFailNone) r.F = bondForces(L, r.st.damage, s.radius, s.radius, q.n);
@@ -183,11 +183,12 @@ ICEDEM_HD ICEDEM_INLINE void addPileWaterBoundary(const ParticleView& p, const S
   // 3. The pile (physics.md §8).
   double pfx = 0.0, pfy = 0.0, pmz = 0.0;
   int touch = 0;
-  if (s.pile_active) {
-    const PileGap g = pileGap(s.pile, xi, r);
+  {
+    const PileKinematics pile = pileKinematics(*s.pile);
+    const PileGap g = pileGap(pile, xi, r);
     Vec3 ds{p.pds_x[i], p.pds_y[i], p.pds_z[i]};
     if (g.overlap > 0.0) {
-      const PileContactLoad L = pileContact(s.pile_contact, s.pile, g, xi, r, vi, wi, ds, s.dt);
+      const PileContactLoad L = pileContact(s.pile_contact, pile, g, xi, r, vi, wi, ds, s.dt);
       f += L.force;
       t += L.torque;
       pfx = L.on_pile.x;

@@ -86,6 +86,7 @@ class LabRig {
   std::unique_ptr<HcpLattice> m_lattice;
   std::unique_ptr<ParticleSystem> m_system;
   StepParams m_params{};
+  PileState m_far_pile{};  ///< m_params.pile: fixed, far from the specimen
   NeighborBuild m_build{};
   int m_n = 0, m_nx = 0, m_ny = 0, m_nz = 0;
   int64_t m_step = 0, m_failures = 0, m_bonds_initial = 0;
