@@ -186,11 +186,11 @@ class ParticleSystem {
   std::vector<int32_t> m_halo_mark, m_interior_mark;      ///< MarkHaloDependent, per owned particle
   std::vector<int32_t> m_part_list[2];                    ///< Interior, Halo particles (ascending)
   std::vector<double> m_refresh_out[2], m_refresh_in[2];  ///< ghost refresh, per side
-  PairLists m_pairs;  ///< the CPU's once-per-pair force evaluation (kernels/pair_forces.hpp)
-  StepCounts m_tally;                                     ///< tallyCounts since takeCounts
-  PileState m_pile{};                                     ///< the pile (pileState())
-  std::vector<int32_t> m_touching;                        ///< advancePile's list
-  bool m_owned_in_gid_order = false;                      ///< at the last buildNeighbors
+  PairLists m_pairs;   ///< the CPU's once-per-pair force evaluation (kernels/pair_forces.hpp)
+  StepCounts m_tally;  ///< tallyCounts since takeCounts
+  PileState m_pile{};  ///< the pile (pileState())
+  std::vector<int32_t> m_touching;    ///< advancePile's list
+  bool m_owned_in_gid_order = false;  ///< at the last buildNeighbors
 };
 
 }  // namespace icedem
