@@ -265,22 +265,6 @@ void setMacro(Cell& c, double r) {
   }
 }
 
-/// Stiffness of macroscopic dof k with every other macroscopic dof free.
-double freeStiffness(const MatrixXd& c, int k) {
-  const int n = static_cast<int>(c.rows());
-  std::vector<int> rest;
-  for (int i = 0; i < n; ++i)
-    if (i != k) rest.push_back(i);
-  MatrixXd crr(rest.size(), rest.size());
-  VectorXd ckr(rest.size());
-  for (size_t a = 0; a < rest.size(); ++a) {
-    ckr[static_cast<int>(a)] = c(k, rest[a]);
-    for (size_t b = 0; b < rest.size(); ++b)
-      crr(static_cast<int>(a), static_cast<int>(b)) = c(rest[a], rest[b]);
-  }
-  return c(k, k) - ckr.dot(pseudoInverse(crr) * ckr);
-}
-
 /// The macroscopic state of dof k at unit value with the others free.
 VectorXd freeState(const MatrixXd& c, int k) {
   const int n = static_cast<int>(c.rows());
@@ -300,6 +284,11 @@ VectorXd freeState(const MatrixXd& c, int k) {
   for (size_t a = 0; a < rest.size(); ++a) g[rest[a]] = gr[static_cast<int>(a)];
   return g;
 }
+
+/// Stiffness of macroscopic dof k with every other macroscopic dof free:
+/// the force on k in the free state (the Schur complement
+/// c_kk - c_kr c_rr^+ c_rk).
+double freeStiffness(const MatrixXd& c, int k) { return c.row(k).dot(freeState(c, k)); }
 
 }  // namespace
 
