@@ -154,6 +154,18 @@ TEST(HybridFracture, InitiationEllipseEq14) {
   EXPECT_TRUE(h.initiates(-sc, up * ts, sc));
 }
 
+TEST(HybridFracture, InitiationWithUnbreakableStrengthsDoesNotOverflow) {
+  // initiates() tests a^2 >= 1 or tau^2 >= tau_s^2 (1 - a^2) instead of
+  // dividing by tau_s: with strengths of 1e200 Pa ("unbreakable") tau_s^2 is
+  // inf, and the bond must still hold, not break on inf >= inf.
+  HybridFractureFailure h = hybrid();
+  h.tensile_strength = 1e200;
+  h.cohesion = 1e200;
+  EXPECT_FALSE(h.initiates(1e8, 1e8, 0.0));
+  EXPECT_FALSE(h.initiates(-1e8, 1e8, 1e8));
+  EXPECT_TRUE(h.initiates(1e200, 0.0, 0.0));  // a = 1 exactly: on the curve
+}
+
 TEST(HybridFracture, MixedModeEnergyBenzeggaghKenaneEq18) {
   const HybridFractureFailure h = hybrid();
   EXPECT_NEAR(h.mixedModeEnergy(0.0, 0.0), kGIc, kRel * kGIc);

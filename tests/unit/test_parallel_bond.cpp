@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include "icedem/physics/bond_state.hpp"
 #include "icedem/physics/parallel_bond.hpp"
@@ -188,6 +190,69 @@ TEST(ParallelBond, BondForcesScaleWithDamageAndConserveAngularMomentum) {
   // with F_b = -F_a when L0 = ra + rb. A wrong lever sign would leave 2 r Fs.
   const Vec3 total = f0.torque_a + f0.torque_b + cross(law.length * kN, (-1.0) * f0.force_a);
   expectVecNear(total, {0.0, 0.0, 0.0}, 1e-12 * norm(f0.torque_a) + 1e-15);
+}
+
+TEST(ParallelBond, StressesAndOpeningsAreEq11ToRoundOff) {
+  // parallelBond forms sigma = kn_b (un + Rb |ts|), tau = ks_b (|us| + Rb
+  // |tn|) and the openings from them with no division (physics.md §4.5); the
+  // textbook form divides the loads by A, I, J and the stresses by the
+  // stiffnesses. Over random states of both signs the two agree to a few
+  // rounding errors of the terms' magnitude M: each side rounds ~6 times per
+  // term, so 16 eps M bounds the difference, cancellation between the terms
+  // (un < 0) included. A wrong lever or stiffness (Rb, I for J, kn_b for
+  // ks_b) misses it by tens of percent.
+  const BondLaw law = bohaiLaw();
+  const double eps = std::numeric_limits<double>::epsilon();
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 2000; ++k) {
+    BondState s = freshState();
+    // Deformations on the scale of a breaking bond: openings ~1e-5 m.
+    s.us = 1e-5 * Vec3{u(rng), u(rng), u(rng)};
+    s.us = s.us - dot(s.us, kN) * kN;  // tangential, as the law keeps it
+    s.ts = 1e-3 * Vec3{u(rng), u(rng), u(rng)};
+    s.ts = s.ts - dot(s.ts, kN) * kN;
+    s.tn = 1e-3 * u(rng);
+    const double un = 1e-5 * u(rng);
+    const BondState before = s;
+    const BondLoad L = parallelBond(law, kN, law.length + un, {0, 0, 0}, {0, 0, 0}, s, 1e-5);
+    // The textbook form from the same state (no motion: the state stays,
+    // up to the rotation's round-off, which both sides share).
+    const double dn = (law.length + un) - law.length;
+    const double fn = law.knb * law.area * dn;
+    const double ms = norm((-law.knb * law.inert) * s.ts);
+    const double fs = norm((-law.ksb * law.area) * s.us);
+    const double mn = std::fabs(-law.ksb * law.polar * s.tn);
+    const double sigma = fn / law.area + ms * law.rb / law.inert;
+    const double tau = fs / law.area + mn * law.rb / law.polar;
+    const double m_sigma = std::fabs(fn / law.area) + ms * law.rb / law.inert;
+    const double tol_sigma = 16.0 * eps * m_sigma, tol_tau = 16.0 * eps * tau;
+    EXPECT_NEAR(L.sigma, sigma, tol_sigma);
+    EXPECT_NEAR(L.tau, tau, tol_tau);
+    EXPECT_NEAR(L.sigma_c, fn < 0.0 ? -fn / law.area : 0.0, tol_sigma);
+    EXPECT_NEAR(L.open_n, (sigma > 0.0 ? sigma : 0.0) / law.knb, tol_sigma / law.knb);
+    EXPECT_NEAR(L.open_s, tau / law.ksb, tol_tau / law.ksb);
+    EXPECT_EQ(L.fn, fn);  // the force itself is formed as before, bit for bit
+    EXPECT_NEAR(norm(s.us), norm(before.us), 4.0 * eps * norm(before.us));
+  }
+}
+
+TEST(ParallelBond, RotationIntoThePlaneKeepsTheLengthToRoundOff) {
+  // rotateIntoPlane scales by sqrt(|v|^2 / |t|^2) (one square root) where
+  // the textbook form takes |v| / |t| (two): the same vector to ~2 eps of
+  // its length, for any tilt of the stored vector out of the plane.
+  const double eps = std::numeric_limits<double>::epsilon();
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 2000; ++k) {
+    const Vec3 v = 1e-5 * Vec3{u(rng), u(rng), u(rng)};
+    const Vec3 t = v - dot(v, kN) * kN;
+    const Vec3 old = (norm(v) / norm(t)) * t;
+    const Vec3 now = rotateIntoPlane(v, kN);
+    expectVecNear(now, old, 4.0 * eps * norm(v));
+  }
+  EXPECT_EQ(norm(rotateIntoPlane({0.0, 0.0, 0.0}, kN)), 0.0);
+  EXPECT_EQ(norm(rotateIntoPlane(2.0 * kN, kN)), 0.0);  // nothing in the plane
 }
 
 }  // namespace

@@ -36,13 +36,17 @@ ICEDEM_HD ICEDEM_INLINE double norm(Vec3 a) { return sqrt(dot(a, a)); }
 
 /// Removes the component along the unit vector n and restores the original
 /// magnitude: how a stored tangential history follows a rotating contact
-/// plane (physics.md §3, "rotated into the current tangent plane").
+/// plane (physics.md §3, "rotated into the current tangent plane"). The scale
+/// |v| / |t| is formed as sqrt(|v|^2 / |t|^2): one square root instead of
+/// two, the same factor to round-off (|t| <= |v|, so the ratio is >= 1 and
+/// overflows only for a v within 1e-154 rad of n, never met: a step turns a
+/// pair by ~1e-5 rad).
 ICEDEM_HD ICEDEM_INLINE Vec3 rotateIntoPlane(Vec3 v, Vec3 n) {
-  const double before = norm(v);
+  const double before2 = dot(v, v);
   const Vec3 t = v - dot(v, n) * n;
-  const double after = norm(t);
-  if (after <= 0.0 || before <= 0.0) return {0.0, 0.0, 0.0};
-  return (before / after) * t;
+  const double after2 = dot(t, t);
+  if (after2 <= 0.0 || before2 <= 0.0) return {0.0, 0.0, 0.0};
+  return sqrt(before2 / after2) * t;
 }
 
 }  // namespace icedem

@@ -42,12 +42,17 @@ struct HybridFractureFailure {
   }
 
   /// eq. 14: (<sigma>/sigma_t)^2 + (tau/tau_s)^2 >= 1.
+  /// Written as a^2 >= 1 or tau^2 >= tau_s^2 (1 - a^2), a = <sigma>/sigma_t:
+  /// the same test to round-off with one division by a run constant instead
+  /// of a second by tau_s, every intact bond every step. It cannot overflow
+  /// into a false break: for a^2 < 1 the right side is positive (inf for an
+  /// unbreakable tau_s of 1e200 Pa, which then holds, as it should).
   ICEDEM_HD bool initiates(double sigma_max, double tau_max, double sigma_c) const {
     const double sp = sigma_max > 0.0 ? sigma_max : 0.0;
     const double ts = shearStrength(sigma_c);
     const double a = sp / tensile_strength;
-    const double b = tau_max / ts;
-    return a * a + b * b >= 1.0;
+    const double a2 = a * a;
+    return a2 >= 1.0 || tau_max * tau_max >= (ts * ts) * (1.0 - a2);
   }
 
   /// eq. 16 (standard form): D = df (dmax - d0) / (dmax (df - d0)), in [0, 1].
@@ -72,10 +77,11 @@ struct HybridFractureFailure {
   /// so only in the pure modes: 0.64-0.77 Gc between them for ks_b = 0.1 kn_b).
   ICEDEM_HD int update(BondState& s, double sigma_max, double tau_max, double sigma_c,
                        double open_n, double open_s) const {
-    const double dbar = sqrt(open_n * open_n + open_s * open_s);  // eq. 15
     bool fresh = false;
+    if (s.d0 <= 0.0 && !initiates(sigma_max, tau_max, sigma_c)) return kFailNone;
+    // eq. 15; only a bond that initiated, now or before, needs it.
+    const double dbar = sqrt(open_n * open_n + open_s * open_s);
     if (s.d0 <= 0.0) {
-      if (!initiates(sigma_max, tau_max, sigma_c)) return kFailNone;
       // Record the initiation point and the mode mix (eqs. 15, 18).
       const double sp = sigma_max > 0.0 ? sigma_max : 0.0;
       const double wn = sp * open_n, ws = tau_max * open_s;  // 2x the elastic energies [J/m^2]

@@ -95,16 +95,22 @@ ICEDEM_HD ICEDEM_INLINE BondLoad parallelBond(const BondLaw& law, Vec3 n, double
   const double mn_b_el = -law.ksb * law.polar * s.tn;
   const Vec3 ms_b_el = (-law.knb * law.inert) * s.ts;
 
-  // eq. 11, tension positive; the polar moment J for twist (physics.md §4).
-  const double ms_mag = norm(ms_b_el);
-  const double fs_mag = norm(fs_b_el);
-  const double mn_mag = fabs(mn_b_el);
+  // eq. 11, tension positive; the polar moment J for twist (physics.md §4.5):
+  // sigma = Fn / A + |Ms| Rb / I = kn_b (un + Rb |ts|) and tau = |Fs| / A +
+  // |Mn| Rb / J = ks_b (|us| + Rb |tn|). Formed so, from the openings at the
+  // disc's most stressed point (physics.md §5.2: open_n = max(sigma, 0) /
+  // kn_b, open_s = tau / ks_b), the law divides by nothing: the same numbers
+  // to round-off (a few ulp), without the seven divisions by A, I, J, kn_b
+  // and ks_b a bond and step cost before (each ~13-20 cycles on one
+  // dependent chain on the CPU, a multi-instruction sequence on the GPU).
+  const double open_n = un + law.rb * norm(s.ts);          // signed [m]
+  const double open_s = norm(s.us) + law.rb * fabs(s.tn);  // >= 0 [m]
   L.fn = fn_el;
-  L.sigma = fn_el / law.area + ms_mag * law.rb / law.inert;
-  L.tau = fs_mag / law.area + mn_mag * law.rb / law.polar;
-  L.sigma_c = fn_el < 0.0 ? -fn_el / law.area : 0.0;
-  L.open_n = (L.sigma > 0.0 ? L.sigma : 0.0) / law.knb;
-  L.open_s = L.tau / law.ksb;
+  L.sigma = law.knb * open_n;
+  L.tau = law.ksb * open_s;
+  L.sigma_c = un < 0.0 ? -law.knb * un : 0.0;
+  L.open_n = open_n > 0.0 ? open_n : 0.0;
+  L.open_s = open_s;
 
   // Tension pulls a towards b; the dashpots resist the relative velocity.
   L.fn_a = (fn_el + law.cn * vn) * n;
