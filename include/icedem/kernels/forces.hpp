@@ -113,35 +113,33 @@ ICEDEM_HD ICEDEM_INLINE void storeForceAndTorque(const ParticleView& p, int i, c
 }
 
 /// One bond's step in canonical order (a = lower gid) from the state in
-/// `slot`: the state before (`was`, as loadBond gave it) and after, the
-/// failure (kFailNone when the bond holds) and, when it holds, its forces.
-/// The per-particle sum (BondForceSum) and the CPU's once-per-pair pass
-/// (kernels/pair_forces.hpp) both evaluate a bond through it.
-struct BondStep {
-  BondState was, st;
-  int failure;
-  BondForces F;
-};
-
-// Inlined on the host too: returned through memory, its ~35 doubles cost
-// more than the call saves.
+/// `slot`: the state before (`was`, as loadBond gave it) and after (`st`),
+/// the failure (returned, kFailNone when the bond holds) and, when it holds,
+/// its forces `F`. The per-particle sum (BondForceSum) and the CPU's
+/// once-per-pair pass (kernels/pair_forces.hpp) both evaluate a bond through
+/// it. The results go to the caller's variables rather than one returned
+/// struct: ~35 doubles in one aggregate are more than GCC breaks into
+/// registers, so it kept them on the stack, stored field by field and read
+/// back wider (a store-forwarding stall, ~9 % of the CPU's bond pass).
+// Inlined on the host too: through memory, its ~35 doubles cost more than
+// the call saves.
 #if defined(__CUDACC__)
 #define ICEDEM_PAIR_INLINE ICEDEM_INLINE
 #else
 #define ICEDEM_PAIR_INLINE inline __attribute__((always_inline))
 #endif
-ICEDEM_HD ICEDEM_PAIR_INLINE BondStep stepBond(const ParticleView& p, const StepParams& s, int a,
-                                               int b, int slot) {
-  BondStep r;
+ICEDEM_HD ICEDEM_PAIR_INLINE int stepBond(const ParticleView& p, const StepParams& s, int a, int b,
+                                          int slot, BondState& was, BondState& st, BondForces& F) {
   const PairKinematics q = pairKinematics(p, a, b, s.radius);
-  r.was = loadBond(p, slot);
-  r.st = r.was;
-  const BondLoad L = parallelBond(s.bond, q.n, q.dist, q.v_rel, q.w_rel, r.st, s.dt, q.spin_n);
-  r.failure = s.failure == FailureLaw::Hybrid
-                  ? s.hybrid_failure.update(r.st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s)
-                  : s.mohr_coulomb.failure(L.sigma, L.tau, L.sigma_c);
-  if (r.failure == kFailNone) r.F = bondForces(L, r.st.damage, s.radius, s.radius, q.n);
-  return r;
+  was = loadBond(p, slot);
+  st = was;
+  const BondLoad L = parallelBond(s.bond, q.n, q.dist, q.v_rel, q.w_rel, st, s.dt, q.spin_n);
+  const int failure =
+      s.failure == FailureLaw::Hybrid
+          ? s.hybrid_failure.update(st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s)
+          : s.mohr_coulomb.failure(L.sigma, L.tau, L.sigma_c);
+  if (failure == kFailNone) F = bondForces(L, st.damage, s.radius, s.radius, q.n);
+  return failure;
 }
 
 /// The contact slot of particle i that holds partner gj, or -1; `free_c`
@@ -246,15 +244,16 @@ struct BondForceSum {
         continue;
       }
       const bool i_is_a = gi < p.gid[j];
-      const BondStep bs = stepBond(p, s, i_is_a ? i : j, i_is_a ? j : i, slot);
-      storeBond(p, slot, bs.was, bs.st);
-      if (bs.failure != kFailNone) {
+      BondState was, st;
+      BondForces F;
+      const int failure = stepBond(p, s, i_is_a ? i : j, i_is_a ? j : i, slot, was, st, F);
+      storeBond(p, slot, was, st);
+      if (failure != kFailNone) {
         // Irreversible; counted once, by the lower gid, with its cause.
         p.bond_status[slot] = kBondBroken;
-        if (i_is_a) fails = tallyFailure(fails, bs.failure);
+        if (i_is_a) fails = tallyFailure(fails, failure);
         continue;
       }
-      const BondForces& F = bs.F;
       if (i_is_a) {
         f += F.force_a;
         t += F.torque_a;

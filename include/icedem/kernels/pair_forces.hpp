@@ -96,22 +96,45 @@ struct BondPairPass {
     const BondPair b = q.bond_pairs[k];
     if (p.bond_status[b.s0] != kBondIntact) return;  // broke in an earlier step
     const bool e0_is_a = p.gid[b.e0] < p.gid[b.e1];
-    const BondStep bs = stepBond(p, s, e0_is_a ? b.e0 : b.e1, e0_is_a ? b.e1 : b.e0, b.s0);
-    storeBond(p, b.s0, bs.was, bs.st);
-    if (b.s1 >= 0) storeBond(p, b.s1, bs.was, bs.st);
-    if (bs.failure != kFailNone) {
+    BondState was, st;
+    BondForces F;
+    const int failure =
+        stepBond(p, s, e0_is_a ? b.e0 : b.e1, e0_is_a ? b.e1 : b.e0, b.s0, was, st, F);
+    if (failure == kFailNone) {
+      // a gets (force_a, torque_a), b (-force_a, torque_b): negation is
+      // exact. Stored from registers, one branch per order: a select between
+      // two BondEnd values went through the stack and was read back wider
+      // than it was written (a store-forwarding stall), as stepBond's
+      // returned struct was. Before the state's stores: F is live less long.
+      BondEnd& r0 = q.bond_end[b.s0];
+      BondEnd* r1 = b.s1 >= 0 ? &q.bond_end[b.s1] : nullptr;
+      if (e0_is_a) {
+        r0.f = F.force_a;
+        r0.t = F.torque_a;
+        if (r1) {
+          r1->f = -F.force_a;
+          r1->t = F.torque_b;
+        }
+      } else {
+        r0.f = -F.force_a;
+        r0.t = F.torque_b;
+        if (r1) {
+          r1->f = F.force_a;
+          r1->t = F.torque_a;
+        }
+      }
+    }
+    storeBond(p, b.s0, was, st);
+    if (b.s1 >= 0) storeBond(p, b.s1, was, st);
+    if (failure != kFailNone) {
       // Irreversible; the gather counts it once, at the lower gid.
       p.bond_status[b.s0] = kBondBroken;
-      q.bond_fail[b.s0] = static_cast<int8_t>(bs.failure);
+      q.bond_fail[b.s0] = static_cast<int8_t>(failure);
       if (b.s1 >= 0) {
         p.bond_status[b.s1] = kBondBroken;
-        q.bond_fail[b.s1] = static_cast<int8_t>(bs.failure);
+        q.bond_fail[b.s1] = static_cast<int8_t>(failure);
       }
-      return;
     }
-    const BondEnd on_a{bs.F.force_a, bs.F.torque_a}, on_b{-bs.F.force_a, bs.F.torque_b};
-    q.bond_end[b.s0] = e0_is_a ? on_a : on_b;
-    if (b.s1 >= 0) q.bond_end[b.s1] = e0_is_a ? on_b : on_a;
   }
 };
 
