@@ -230,15 +230,61 @@ void ParticleSystemGPU::kick(const StepParams& s) {
   m_d->phys->kick(m_d->v, s, m_d->stream);
 }
 
-double ParticleSystemGPU::maxOf(const double* in, int n) {
+void ParticleSystemGPU::maxOfAsync(const double* in, int n, int slot) {
   Device& d = *m_d;
   d.cub([&](void* t, size_t& b) {
-    return cub::DeviceReduce::Max(t, b, in, d.reduce_out.p, n, d.stream);
+    return cub::DeviceReduce::Max(t, b, in, d.reduce_out.p + slot, n, d.stream);
   });
+}
+
+double ParticleSystemGPU::maxOf(const double* in, int n) {
+  Device& d = *m_d;
+  maxOfAsync(in, n, 0);
   ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.h_reduce.p, d.reduce_out.p, sizeof(double),
                                     cudaMemcpyDeviceToHost, d.stream));
   d.sync();
   return d.h_reduce.p[0];
+}
+
+RebuildCheck ParticleSystemGPU::rebuildCheck(double half_skin) {
+  ensureDevice();
+  Device& d = *m_d;
+  gpu::Timed timed(d.prof, d.stream, gpu::kDisplacement);
+  const int n = d.v.n_owned;
+  RebuildCheck c;
+  if (n == 0) {
+    c.overrun = -HUGE_VAL;
+    return c;
+  }
+  // Four maxima queued on the stream, one copy, one wait: the check's only
+  // round trip. The displacement is the exact physics build's (it decides a
+  // rebuild); the other three only schedule the next check.
+  const size_t un = static_cast<size_t>(n);
+  double* out = d.scratch.reserve(4 * un);
+  d.phys->displacementSq(d.v, out, d.stream);
+  forEachDevice(n, AllowanceOverrun{d.v, half_skin * half_skin, out + un}, d.stream);
+  forEachDevice(n, SpeedSq{d.v, out + 2 * un}, d.stream);
+  forEachDevice(n, ForceSq{d.v, out + 3 * un}, d.stream);
+  for (int k = 0; k < 4; ++k) maxOfAsync(out + k * un, n, k);
+  ICEDEM_CUDA_CHECK(cudaMemcpyAsync(d.h_reduce.p, d.reduce_out.p, 4 * sizeof(double),
+                                    cudaMemcpyDeviceToHost, d.stream));
+  d.sync();
+  c.excess2 = d.h_reduce.p[0];
+  c.overrun = d.h_reduce.p[1];
+  c.speed2 = d.h_reduce.p[2];
+  c.force2 = d.h_reduce.p[3];
+  return c;
+}
+
+double ParticleSystemGPU::maxForceSq() {
+  ensureDevice();
+  Device& d = *m_d;
+  gpu::Timed timed(d.prof, d.stream, gpu::kDisplacement);
+  const int n = d.v.n_owned;
+  if (n == 0) return 0.0;
+  double* out = d.scratch.reserve(static_cast<size_t>(n));
+  forEachDevice(n, ForceSq{d.v, out}, d.stream);
+  return maxOf(out, n);
 }
 
 double ParticleSystemGPU::maxDisplacementSq() {

@@ -56,6 +56,8 @@ class ParticleSystemGPU : public ParticleSystem {
   double maxDisplacementSq() override;
   double maxSpeedSq() override;
   double maxAllowanceOverrun(double half_skin) override;
+  double maxForceSq() override;
+  RebuildCheck rebuildCheck(double half_skin) override;
   StepCounts counts() override;
   void tallyCounts() override;
   StepCounts takeCounts() override;
@@ -95,6 +97,8 @@ class ParticleSystemGPU : public ParticleSystem {
  private:
   /// The maximum of n doubles in device memory (CUB), to the host.
   double maxOf(const double* in, int n);
+  /// The max of in[0..n) into reduce_out[slot], queued (no wait).
+  void maxOfAsync(const double* in, int n, int slot);
   void ensureDevice();  ///< uploads the host state if nothing is on the device yet
   std::unique_ptr<Device> m_d;
 };

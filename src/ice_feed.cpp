@@ -277,9 +277,9 @@ double domainLengthWithoutFeed(const Config& c) {
   return c.ice.speed * c.time.end_time + 2.0 * c.pile.diameter;
 }
 
-double domainLengthWithFeed(const Config& c, const ModelParameters& m) {
+double domainLengthWithFeed(const Config& c) {
   const double gap = c.pile.gap >= 0.0 ? c.pile.gap : c.ice.diameter;
-  return c.ice.boundary_rows * c.ice.diameter + c.ice.length + m.radius + gap +
+  return c.ice.boundary_rows * c.ice.diameter + c.ice.length + 0.5 * c.ice.diameter + gap +
          0.5 * c.pile.diameter + clearDownstream(c);
 }
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "icedem/ice_feed.hpp"
 #include "icedem/number_text.hpp"
 #include "icedem/pair_lists.hpp"
 #include "icedem/particle_store.hpp"
@@ -104,6 +105,14 @@ SheetSize sheetSize(const Config& c) {
   s.ny = std::floor(c.ice.width / rowSpacing(c) + 1e-9) + 1.0 + 2.0 * nb;
   s.nz = std::max(1.0, std::round(c.ice.thickness / layerSpacing(c)));
   s.count = s.nx * s.ny * s.nz;
+  s.peak = s.count;
+  s.gids = s.count;
+  if (c.ice.feed) {
+    const double sheet = nb * c.ice.diameter + c.ice.length;
+    s.peak = s.count * std::max(1.0, domainLengthWithFeed(c) / sheet);
+    const double columns = std::floor(c.ice.speed * c.time.end_time / c.ice.diameter) + 1.0;
+    s.gids = s.count + columns * s.ny * s.nz;
+  }
   return s;
 }
 
@@ -210,10 +219,10 @@ double bytesPerParticle() {
          4 * 4.0 + PairLists::bytesPerParticle();
 }
 
-double estimatedBytesPerRank(double count, int ranks) {
+double estimatedBytesPerRank(double count, int ranks, double gids) {
   // Owned particles plus ghosts (10 % allowance), and the 4-byte gid map of
   // the whole sheet on every rank (ARCHITECTURE.md, data model).
-  return bytesPerParticle() * 1.1 * count / std::max(1, ranks) + 4.0 * count;
+  return bytesPerParticle() * 1.1 * count / std::max(1, ranks) + 4.0 * (gids >= 0.0 ? gids : count);
 }
 
 double availableBytesPerRank(int local_ranks) {
@@ -236,10 +245,13 @@ double availableBytesPerRank(int local_ranks) {
 void checkMemory(const Config& c, int ranks, double available) {
   if (available < 0.0) return;
   const SheetSize s = sheetSize(c);
-  const double need = estimatedBytesPerRank(s.count, ranks);
+  const double need = estimatedBytesPerRank(s.peak, ranks, s.gids);
   if (need <= available) return;
+  const std::string held =
+      c.ice.feed ? sig(s.peak) + " elements in the fed domain at most (ice.feed)" : "";
   throw ConfigError("ice.element_diameter", num(c.ice.diameter),
-                    "gives a sheet of " + sig(s.count) + " elements that needs about " +
+                    "gives a sheet of " + sig(s.count) + " elements" +
+                        (held.empty() ? "" : ", " + held + ",") + " that needs about " +
                         sig(need / 1e9) + " GB per rank on " + std::to_string(ranks) +
                         (ranks == 1 ? " rank" : " ranks") + ", but " + sig(available / 1e9) +
                         " GB are available per rank here: expected more ranks (or nodes), a "

@@ -227,28 +227,71 @@ NeighborBuild Simulation::neighborBuild() const {
 // than its allowance a_i = sqrt(h^2 + slack2_i) (h the half skin) since the
 // last build: |x - x_build|^2 - slack2 > h^2, the test every check makes.
 // A check also reads the room R = min over every particle of every rank of
-// a_i - |x_i - x_build| (AllowanceOverrun) and the largest speed v. In k
-// steps a particle moves at most k dt v', v' its largest speed meanwhile, so
-// no rebuild can fall due before the next check while k dt v' < R. Taking
-// v' <= kSpeedGrowth v, the next check comes after
-//   k = floor(R / (kSpeedGrowth v dt))
-// steps, at least 1 and at most kMaxCheckInterval. No step between checks
-// would have rebuilt, so the rebuilds fall on the same steps as with a
-// check every step (and results do not depend on them anyway, provided no
-// pair comes within 2r unlisted: the allowances keep that). The assumption
-// is that no element more than doubles the largest speed within
-// kMaxCheckInterval steps; near the limit (k = 1) every step is checked.
-constexpr double kSpeedGrowth = 2.0;
+// a_i - |x_i - x_build| (AllowanceOverrun), the largest speed v (at least
+// the driven rows' V at the interval's end) and the largest acceleration
+// a = |F|max / m of the last force evaluation. With
+// velocity Verlet a particle's j-th drift after the check is at most
+// dt (v + j dt a') long, a' its largest acceleration meanwhile, so in k steps
+// it moves at most
+//   d(k) = k dt v + k (k + 1) / 2 dt^2 a'.
+// Taking v and a' at most G times the values read (G = m_check_growth), the
+// next check comes after the largest k with G d(k) < R (k dt v, k dt a read),
+// at least 1 and at most kMaxCheckInterval. No step between checks would
+// have rebuilt, so the rebuilds fall on the same steps as with a check every
+// step (and results do not depend on them anyway, provided no pair comes
+// within 2r unlisted: the allowances keep that).
+//
+// G is an assumption, not a theorem (a snapping bond can accelerate an
+// element far beyond the largest acceleration before it snapped), so each
+// batched check verifies the last one's bound afterwards: if every particle
+// moved at most G d(k), the largest overrun grew by at most G d(k). A check
+// that finds it grew more (checkBoundFailed) counts a miss, doubles G for
+// the rest of the run (every rank agrees: the values are the agreed maxima)
+// and says so on rank 0; a miss whose particle is already past its
+// allowance was a late rebuild, said too. Near the limit (k = 1) every step
+// is checked and nothing is assumed.
 constexpr int64_t kMaxCheckInterval = 8;
 
-int64_t Simulation::checkInterval(const RebuildCheck& c) const {
+int64_t Simulation::checkInterval(const RebuildCheck& c, double* bound) const {
   const double room = -c.overrun;
-  const double per_step = kSpeedGrowth * std::sqrt(c.speed2) * m_model.dt;
-  if (!(room > 0.0) || !(per_step < room)) return 1;  // also NaN and infinite speeds
-  const double k = std::floor(room / per_step);
-  return k >= static_cast<double>(kMaxCheckInterval)
-             ? kMaxCheckInterval
-             : std::max<int64_t>(1, static_cast<int64_t>(k));
+  // The driven rows move at the prescribed V(t), not by their forces: their
+  // speed over the interval is at most V at its end (the ramp rises).
+  const double t_end = time() + static_cast<double>(kMaxCheckInterval) * m_model.dt;
+  const double vdt = std::max(std::sqrt(c.speed2), std::fabs(iceSpeed(t_end))) * m_model.dt;
+  const double adt2 = std::sqrt(c.force2) / m_model.mass * m_model.dt * m_model.dt;
+  *bound = 0.0;
+  // Also NaN and infinite speeds or forces: every step.
+  if (!(room > 0.0) || !(m_check_growth * (vdt + adt2) < room)) return 1;
+  int64_t k = 1;
+  for (int64_t next = 2; next <= kMaxCheckInterval; ++next) {
+    const double kk = static_cast<double>(next);
+    const double d = m_check_growth * (kk * vdt + 0.5 * kk * (kk + 1.0) * adt2);
+    if (!(d < room)) break;
+    k = next;
+    *bound = d;
+  }
+  return k;
+}
+
+bool Simulation::checkBoundFailed(const RebuildCheck& all) {
+  if (!(m_check_bound > 0.0)) return false;  // the last check was not batched
+  const double grew = all.overrun - m_check_overrun;
+  const double bound = m_check_bound;
+  m_check_bound = 0.0;
+  if (!(grew > bound)) return false;
+  ++m_timers.check_bound_misses;
+  const bool late = all.overrun > 0.0;
+  m_timers.late_rebuilds += late;
+  if (m_comm.isRoot())
+    std::fprintf(stderr,
+                 "icedem: rebuild check bound missed at step %lld: the largest overrun grew "
+                 "%.3g m in a batched interval, more than the bound %.3g m%s; checks now "
+                 "assume speeds and accelerations grow at most %gx (was %gx)\n",
+                 static_cast<long long>(m_step), grew, bound,
+                 late ? " (a particle was past its allowance: this rebuild came late)" : "",
+                 2.0 * m_check_growth, m_check_growth);
+  m_check_growth *= 2.0;
+  return true;
 }
 
 void Simulation::phaseKickDrift() {
@@ -262,20 +305,23 @@ bool Simulation::phaseRebuildCheck() {
   RebuildCheck local;
   {
     ScopedTimer timer(m_timers.compute);
-    local.excess2 = m_system->maxDisplacementSq();
-    local.overrun = m_system->maxAllowanceOverrun(0.5 * m_model.skin);
-    local.speed2 = m_system->maxSpeedSq();
+    local = m_system->rebuildCheck(0.5 * m_model.skin);
   }
   RebuildCheck all;
   {
     ScopedTimer timer(m_timers.comm);
     all = m_exchange->agree(local);
   }
+  checkBoundFailed(all);
   const double half_skin = 0.5 * m_model.skin;
   // Written so that a NaN displacement rebuilds too, where the guard stops it.
   if (!(all.excess2 <= half_skin * half_skin)) return true;
   ++m_timers.checks;
-  m_next_check = m_step + (m_opt.check_rebuild_every_step ? 1 : checkInterval(all));
+  double bound = 0.0;
+  const int64_t k = m_opt.check_rebuild_every_step ? 1 : checkInterval(all, &bound);
+  m_next_check = m_step + k;
+  m_check_overrun = all.overrun;
+  m_check_bound = bound;  // 0 for k = 1: nothing to verify
   return false;
 }
 
@@ -374,6 +420,7 @@ void Simulation::step() {
                            m_step - m_last_rebalance >= m_config.neighbor.rebalance_interval;
     rebuild(rebalance);
     m_next_check = m_step + 1;
+    m_check_bound = 0.0;  // a new build: overruns start again
   } else if (refresh) {
     phaseGhostUpdateBegin();
     if (!m_overlap_ghosts) {
@@ -538,6 +585,11 @@ void Simulation::run() {
           "output %.2f s\n",
           m_timers.compute, m_timers.comm, static_cast<long long>(m_timers.rebuilds),
           m_timers.rebuild, m_timers.io);
+    if (m_comm.isRoot())
+      std::printf("rebuild checks: %lld without a rebuild, %lld bound misses (%lld late)\n",
+                  static_cast<long long>(m_timers.checks),
+                  static_cast<long long>(m_timers.check_bound_misses),
+                  static_cast<long long>(m_timers.late_rebuilds));
   }
   if (m_comm.isRoot() && m_overflow_total > 0)
     std::printf("warning: %lld contact or neighbour entries exceeded their slots during the run\n",

@@ -73,6 +73,6 @@ class IceFeed {
 /// domain is the sheet L plus the region down to the clearing line,
 /// whatever t_end.
 double domainLengthWithoutFeed(const Config& c);
-double domainLengthWithFeed(const Config& c, const ModelParameters& m);
+double domainLengthWithFeed(const Config& c);
 
 }  // namespace icedem

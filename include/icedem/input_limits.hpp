@@ -19,9 +19,15 @@ namespace icedem {
 void checkCaseFile(const std::string& path);
 
 /// The lattice dimensions HcpLattice will have, in doubles (no overflow for
-/// absurd sizes): columns, rows, layers and elements.
+/// absurd sizes): columns, rows, layers and elements; and what a run holds
+/// at most: `peak` elements at once (the sheet's count; with ice.feed a
+/// domain full of intact ice down to the clearing line, more than clearing
+/// ever leaves), and `gids` global ids handed out by t_end (with feed the
+/// sheet's plus a column per spacing D the rows advance: every rank's gid
+/// map spans them).
 struct SheetSize {
   double nx = 0, ny = 0, nz = 0, count = 0;
+  double peak = 0, gids = 0;
 };
 SheetSize sheetSize(const Config& c);
 
@@ -39,10 +45,10 @@ std::vector<std::string> inputWarnings(const Config& c, const ModelParameters& m
 
 /// Bytes of state and work arrays per owned particle.
 double bytesPerParticle();
-/// Estimated memory of one rank [bytes] for a sheet of `count` elements on
+/// Estimated memory of one rank [bytes] for `count` elements at once on
 /// `ranks` ranks: its share of the particles (with a ghost allowance) and
-/// the dense gid map of the whole sheet that every rank holds.
-double estimatedBytesPerRank(double count, int ranks);
+/// the dense gid map of `gids` ids (default: count) that every rank holds.
+double estimatedBytesPerRank(double count, int ranks, double gids = -1.0);
 /// Memory this rank may use [bytes]: MemAvailable of /proc/meminfo (and the
 /// cgroup limit, if lower) shared by the `local_ranks` ranks of the node;
 /// negative when it cannot be told.

@@ -14,6 +14,7 @@
 #include "icedem/pair_lists.hpp"
 #include "icedem/particle_store.hpp"
 #include "icedem/physics/pile_motion.hpp"
+#include "icedem/rebuild_check.hpp"
 
 namespace icedem {
 
@@ -87,6 +88,13 @@ class ParticleSystem {
   /// Largest AllowanceOverrun of an owned particle (-infinity for none): how
   /// far the worst is past its rebuild allowance at half skin `half_skin`.
   virtual double maxAllowanceOverrun(double half_skin);
+  /// Largest squared force of an owned particle (last evaluation; +infinity
+  /// where one is not finite).
+  virtual double maxForceSq();
+  /// The four maxima of a rebuild check over the owned particles
+  /// (maxDisplacementSq, maxAllowanceOverrun, maxSpeedSq, maxForceSq); on the
+  /// GPU in one round trip.
+  virtual RebuildCheck rebuildCheck(double half_skin);
   /// This step's counts (after computeForces).
   virtual StepCounts counts();
   /// Adds this step's counts to the backend's tally (on the GPU a launch:

@@ -51,6 +51,9 @@ struct StepTimers {
   double compute = 0, comm = 0, rebuild = 0, io = 0;
   int64_t rebuilds = 0, migrated = 0;
   int64_t checks = 0;  ///< rebuild checks that found no rebuild due (the others are rebuilds)
+  /// Batched rebuild checks whose bound a later check found exceeded
+  /// (Simulation::checkBoundFailed), and those of them that were late.
+  int64_t check_bound_misses = 0, late_rebuilds = 0;
 };
 
 class Simulation {
@@ -82,6 +85,8 @@ class Simulation {
   int64_t failuresTotal() const { return m_failures_total; }
   int64_t bondsInitial() const { return m_bonds_initial; }
   const StepTimers& timers() const { return m_timers; }
+  /// The step at which the next rebuild check looks (the batched checks).
+  int64_t nextCheckStep() const { return m_next_check; }
   /// Busiest rank's cost over the mean, measured at the last rebuild.
   double imbalance() const { return m_imbalance; }
   /// The history row of now; the counts in it are those of the last
@@ -160,8 +165,12 @@ class Simulation {
   /// any pair evaluation before the next rebuild can read [m].
   double ghostWidth() const { return m_model.cutoff; }
   /// Steps from a rebuild check to the next one (rebuild check bound in
-  /// simulation.cpp): 1 (every step) up to kMaxCheckInterval.
-  int64_t checkInterval(const RebuildCheck& c) const;
+  /// simulation.cpp): 1 (every step) up to kMaxCheckInterval; *bound gets
+  /// the largest motion it allows meanwhile (0 for 1 step).
+  int64_t checkInterval(const RebuildCheck& c, double* bound) const;
+  /// Verifies the last batched check's bound against this check's overrun;
+  /// on a miss counts it, doubles m_check_growth and says so.
+  bool checkBoundFailed(const RebuildCheck& all);
   StepParams stepParams() const;
   /// The run-time guard (physics.md §2): throws CollectiveError on every
   /// rank when an owned element is faster than run.max_speed_factor x
@@ -200,7 +209,10 @@ class Simulation {
   double m_imbalance = 1.0;
   /// The backend advances the pile (one rank, owned particles in gid order).
   bool m_pile_on_backend = false;
-  int64_t m_next_check = 0;  ///< step of the next rebuild check
+  int64_t m_next_check = 0;      ///< step of the next rebuild check
+  double m_check_growth = 2.0;   ///< G of the rebuild check bound
+  double m_check_overrun = 0.0;  ///< the agreed overrun at the last check
+  double m_check_bound = 0.0;    ///< the motion the last check allowed (0: not batched)
   /// Interior forces while the refresh travels; off where ranks share a
   /// GPU. ICEDEM_GHOST_OVERLAP=0 or 1 decides (measurements; the results
   /// are the same bit for bit either way).

@@ -345,9 +345,10 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
   lat.countAll(bonds, boundary);
   const double avail = comm.minAll(availableBytesPerRank(comm.localSize()));
   if (!comm.isRoot()) return 0;
-  const double n = static_cast<double>(lat.count());
-  const double mem = bytesPerParticle() * n + 4.0 * n;  // + gid map
-  const double per_rank = estimatedBytesPerRank(n, comm.size());
+  // What the run holds at most (with feed: the fed domain, the gids fed).
+  const SheetSize size = sheetSize(c);
+  const double mem = bytesPerParticle() * size.peak + 4.0 * size.gids;  // + gid map
+  const double per_rank = estimatedBytesPerRank(size.peak, comm.size(), size.gids);
   std::string warn;
   for (const std::string& w : inputWarnings(c, m)) warn += (warn.empty() ? "" : " | ") + w;
   if (avail >= 0.0 && per_rank > avail) {
@@ -391,6 +392,12 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
     j["lattice_thickness"] = m.lattice_thickness;
     j["mass_thickness"] = m.mass_thickness;
     j["stack_thickness"] = m.stack_thickness;
+    j["feed"] = c.ice.feed;
+    j["domain_length_without_feed"] = domainLengthWithoutFeed(c);
+    j["domain_length_with_feed"] = domainLengthWithFeed(c);
+    j["sheet_length"] = c.ice.length;
+    j["particles_peak"] = std::round(size.peak);
+    j["gids_by_end"] = std::round(size.gids);
     // Bytes that are not UTF-8 (a case file may hold any) become U+FFFD, never an exception.
     std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else {
@@ -427,7 +434,7 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
         "domain length        without feed the sheet must be L >= V t_end + 2 Dp = %.4g m; with "
         "feed (ice.feed) %.4g m of domain (L = %g m of sheet to the clearing line) for any "
         "t_end (physics.md 7, 10); this case: ice.feed = %s\n",
-        domainLengthWithoutFeed(c), domainLengthWithFeed(c, m), c.ice.length,
+        domainLengthWithoutFeed(c), domainLengthWithFeed(c), c.ice.length,
         c.ice.feed ? "true" : "false");
     if (m.pile_fixed)
       std::printf("pile                 fixed, diameter %g m\n", c.pile.diameter);
@@ -437,6 +444,11 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
                   2.0 * M_PI * m.pile_natural_frequency_hz);
     std::printf("failure model        %s\n",
                 c.bond.model == FailureModel::Hybrid ? "hybrid fracture energy" : "Mohr-Coulomb");
+    if (c.ice.feed)
+      std::printf(
+          "fed domain           at most %.4g elements at once (the domain full of intact ice to "
+          "the clearing line), %.4g gids by t_end\n",
+          size.peak, size.gids);
     std::printf("memory estimate      %.3g GB in all ranks, %.3g GB per rank on %d rank%s",
                 mem / 1e9, per_rank / 1e9, comm.size(), comm.size() == 1 ? "" : "s");
     if (avail >= 0.0) std::printf(" (%.3g GB available per rank here)", avail / 1e9);
@@ -499,10 +511,11 @@ int commandBench(const CommandOptions& o, const Communicator& comm) {
                 static_cast<long long>(sim.lattice().count()), comm.size(), o.bench_steps, wall);
     std::printf(
         "rank 0 time: compute %.3f s, communication %.3f s, rebuilds %.3f s (%lld), %lld rebuild "
-        "checks\n",
+        "checks, %lld bound misses\n",
         after.compute - before.compute, after.comm - before.comm, after.rebuild - before.rebuild,
         static_cast<long long>(after.rebuilds - before.rebuilds),
-        static_cast<long long>(after.checks - before.checks));
+        static_cast<long long>(after.checks - before.checks),
+        static_cast<long long>(after.check_bound_misses - before.check_bound_misses));
     std::printf("load imbalance (busiest rank / mean): %.3f\n", sim.imbalance());
     std::printf("rank 0 processor time %.3f s: %.4g particle-steps per processor second\n", cpu,
                 static_cast<double>(sim.lattice().count()) * static_cast<double>(o.bench_steps) /

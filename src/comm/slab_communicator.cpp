@@ -109,9 +109,9 @@ std::vector<PileContribution> SlabCommunicator::allgatherPile(
 
 RebuildCheck SlabCommunicator::agree(const RebuildCheck& mine) const {
   if (m_comm.size() == 1) return mine;
-  std::vector<double> v = {mine.excess2, mine.overrun, mine.speed2};
+  std::vector<double> v = {mine.excess2, mine.overrun, mine.speed2, mine.force2};
   m_comm.maxAll(v);
-  return RebuildCheck{v[0], v[1], v[2]};
+  return RebuildCheck{v[0], v[1], v[2], v[3]};
 }
 
 StepCounts SlabCommunicator::sum(const StepCounts& mine) const {

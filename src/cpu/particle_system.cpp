@@ -75,6 +75,17 @@ double ParticleSystem::maxDisplacementSq() {
 
 double ParticleSystem::maxSpeedSq() { return maxOverOwned<SpeedSq>(m_host.view(), m_scratch); }
 
+double ParticleSystem::maxForceSq() { return maxOverOwned<ForceSq>(m_host.view(), m_scratch); }
+
+RebuildCheck ParticleSystem::rebuildCheck(double half_skin) {
+  RebuildCheck c;
+  c.excess2 = maxDisplacementSq();
+  c.overrun = maxAllowanceOverrun(half_skin);
+  c.speed2 = maxSpeedSq();
+  c.force2 = maxForceSq();
+  return c;
+}
+
 double ParticleSystem::maxAllowanceOverrun(double half_skin) {
   ParticleView v = m_host.view();
   m_scratch.resize(static_cast<size_t>(v.n_owned));

@@ -72,3 +72,47 @@ TEST(RebuildSchedule, BatchedChecksRebuildOnTheSameSteps) {
   EXPECT_LT(2 * batched.timers().checks, reference.timers().checks)
       << batched.timers().checks << " checks batched, " << steps_reference.size() << " rebuilds";
 }
+
+// The bound's assumption (speeds and accelerations grow at most G-fold
+// between checks) is verified afterwards: an element kicked between two
+// batched checks to 50 times the sheet's drift speed moves farther in one
+// step than the bound allowed for the whole interval (its bonds pull it
+// back within a few steps: an oscillation of ~2 mm, so the kick must be
+// large to show); the next check must see the largest overrun grow past the
+// bound, count a miss and double G. Without the kick
+// the same run has no miss (the reference of the first test shows 0).
+TEST(RebuildSchedule, AnElementOutrunningTheBoundIsCaughtAtTheNextCheck) {
+  const Communicator comm = Communicator::world();
+  if (comm.size() > 2) GTEST_SKIP() << "run at 1 and 2 ranks";
+  Config c = loadConfig(ICEDEM_SOURCE_DIR "/tests/cases/tiny.toml");
+  c.time.end_time = 0.006;  // drift only: before the first pile contact (~0.015 s)
+  c.neighbor.skin = 0.02;
+  RunOptions ro;
+  ro.write_history = false;
+  ro.progress = false;
+  Simulation sim(c, comm, ro);
+  sim.setup();
+  // Half way, just after a check that batched at least 4 steps (so the kick
+  // falls inside a batched interval, not on a check).
+  const int64_t half = sim.model().steps / 2;
+  while (sim.stepIndex() < half || sim.nextCheckStep() - sim.stepIndex() < 4) {
+    ASSERT_LT(sim.stepIndex(), sim.model().steps) << "no batched check to kick after";
+    sim.step();
+  }
+  EXPECT_EQ(sim.timers().check_bound_misses, 0) << "no miss before the kick";
+  // Kick the first free owned element of rank 0 along +x (the drift, so the
+  // motion adds to the drift's) at 50 m/s (the sheet drifts at 1 m/s; the
+  // guard allows 1000 m/s; the boundary
+  // rows' velocity is prescribed, so a kick there would be undone).
+  if (comm.isRoot()) {
+    ParticleView v = sim.particles().host().view();
+    int i = 0;
+    while (i < v.n_owned && (v.flags[i] & kFlagBoundary)) ++i;
+    ASSERT_LT(i, v.n_owned);
+    v.vx[i] += 50.0;
+  }
+  const int64_t checks_before = sim.timers().checks + sim.timers().rebuilds;
+  while (sim.stepIndex() < sim.model().steps) sim.step();
+  EXPECT_GT(sim.timers().checks + sim.timers().rebuilds, checks_before + 2);
+  EXPECT_GE(sim.timers().check_bound_misses, 1) << "the kicked element was not caught";
+}

@@ -2,10 +2,12 @@
 // the key named, and `icedem info` counts the sheet without building it.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "icedem/config.hpp"
 #include "icedem/hcp_lattice.hpp"
+#include "icedem/ice_feed.hpp"
 #include "icedem/input_limits.hpp"
 #include "icedem/model_parameters.hpp"
 #include "icedem/physics/bond_state.hpp"
@@ -147,4 +149,33 @@ TEST(InputLimits, MemoryEstimateAgainstWhatIsAvailable) {
   EXPECT_GT(availableBytesPerRank(1), 0.0);  // /proc/meminfo is readable here
   EXPECT_NEAR(availableBytesPerRank(4), availableBytesPerRank(1) / 4,
               0.05 * availableBytesPerRank(1));
+}
+
+// With ice.feed a run holds the fed domain, not the sheet: up to a domain
+// full of ice down to the clearing line, and every gid fed by t_end in each
+// rank's map. A memory between the sheet's need and the fed domain's is
+// refused with feed and accepted without.
+TEST(InputLimits, MemoryEstimateOfAFedDomain) {
+  Config c = sheet(20.0, 10.0, 0.18, 3);
+  const SheetSize plain = sheetSize(c);
+  EXPECT_EQ(plain.peak, plain.count);
+  EXPECT_EQ(plain.gids, plain.count);
+  c.ice.feed = true;
+  c.ice.speed = 0.5;
+  c.time.end_time = 20.0;  // 10 m of ice through the domain
+  const SheetSize fed = sheetSize(c);
+  EXPECT_EQ(fed.count, plain.count);
+  const double sheet_x = c.ice.boundary_rows * c.ice.diameter + c.ice.length;
+  // Exact ratios of the definitions (no rounding beyond a double's).
+  EXPECT_DOUBLE_EQ(fed.peak, plain.count * domainLengthWithFeed(c) / sheet_x);
+  EXPECT_GT(fed.peak, plain.count);
+  const double columns = std::floor(0.5 * 20.0 / c.ice.diameter) + 1.0;
+  EXPECT_DOUBLE_EQ(fed.gids, plain.count + columns * fed.ny * fed.nz);
+  const double need_sheet = estimatedBytesPerRank(plain.count, 1);
+  const double need_fed = estimatedBytesPerRank(fed.peak, 1, fed.gids);
+  ASSERT_GT(need_fed, 1.1 * need_sheet);
+  const double between = 0.5 * (need_sheet + need_fed);
+  EXPECT_THROW(checkMemory(c, 1, between), ConfigError);
+  c.ice.feed = false;
+  EXPECT_NO_THROW(checkMemory(c, 1, between));
 }

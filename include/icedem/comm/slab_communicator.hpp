@@ -15,16 +15,9 @@
 #include "icedem/comm/halo_exchange.hpp"
 #include "icedem/comm/slab_decomposition.hpp"
 #include "icedem/particle_system.hpp"
+#include "icedem/rebuild_check.hpp"
 
 namespace icedem {
-
-/// What the ranks agree on at a rebuild check (maxima over every owned
-/// particle of every rank).
-struct RebuildCheck {
-  double excess2 = 0;  ///< max |x - x_build|^2 - slack2: a rebuild is due above (skin/2)^2
-  double overrun = 0;  ///< max AllowanceOverrun: minus the room left before a rebuild [m]
-  double speed2 = 0;   ///< max squared speed (+inf for a non-finite one)
-};
 
 class SlabCommunicator {
  public:

@@ -87,4 +87,15 @@ struct SpeedSq {
   }
 };
 
+/// Squared force of the last evaluation on a particle, for the rebuild check
+/// bound (its largest acceleration); a non-finite force reads as +infinity.
+struct ForceSq {
+  ParticleView p;
+  double* out;
+  ICEDEM_HD void operator()(int i) const {
+    const double f2 = p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i] + p.fz[i] * p.fz[i];
+    out[i] = (f2 == f2) ? f2 : HUGE_VAL;  // NaN != NaN
+  }
+};
+
 }  // namespace icedem
