@@ -122,6 +122,16 @@ else()
   find_program(ICEDEM_PYTHON python3 REQUIRED)
 endif()
 
+# The GPU launch tuner's cache key names the commit (at configure time) with
+# the version: a choice measured for one build is not reused by another.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE ICEDEM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ICEDEM_GIT_COMMIT)
+  set(ICEDEM_GIT_COMMIT unknown)
+endif()
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/src/launch_tuning.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             ICEDEM_GIT_COMMIT="${ICEDEM_GIT_COMMIT}")
+
 # `icedem lab` draws its curves with this tool and interpreter (docs/calibration.md).
 set_property(SOURCE ${CMAKE_SOURCE_DIR}/src/lab/lab_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              ICEDEM_LAB_PLOT="${CMAKE_SOURCE_DIR}/tools/icedem-lab-plot"

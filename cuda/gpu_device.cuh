@@ -6,7 +6,8 @@
 /// backend's .cu files only, which are split by job: particle_system_gpu.cu
 /// (construction, whole-state copies, the step), gpu_neighbors.cu (the
 /// neighbour-list pipeline), gpu_ghosts.cu (ghost staging), gpu_migration.cu
-/// (the rebuild's migration), gpu_tuning.cu (environment knobs).
+/// (the rebuild's migration), gpu_tuning.cu (environment knobs),
+/// gpu_autotune.cu (the force kernel's launch, measured).
 #include <cuda_runtime.h>
 
 #include <algorithm>
@@ -198,6 +199,19 @@ struct ParticleSystemGPU::Device {
   /// Unpacks n ghost records at `in` (device memory) into the ghosts
   /// from `first` (queued).
   void unpackGhostRecords(int first, int n, const double* in);
+
+  /// The force kernel in `shape` over `view` (gpu_autotune.cu): the n
+  /// particles of `list`, or every owned one when list is null.
+  void launchForces(const launch_tuning::ForceShape& shape, const ParticleView& view,
+                    const StepParams& s, const int32_t* list, int n);
+  /// Launch times [ms] of each shape over every owned particle, each launch
+  /// from a scratch copy of the whole state (the real one is not touched);
+  /// empty when there is nothing or no memory to time with.
+  std::vector<std::vector<double>> timeForceShapes(
+      const StepParams& s, const std::vector<launch_tuning::ForceShape>& shapes);
+  /// Decides tune.force once, before the first force evaluation (the
+  /// precedence of launch_tuning.hpp), and prints the decision.
+  void tuneForces(const StepParams& s);
 
   const int32_t* ghostIndex(const std::vector<int32_t>& idx) {
     for (GhostIndex& g : ghost_index)

@@ -1,12 +1,16 @@
 #pragma once
 /// \file gpu_tuning.cuh
-/// The CUDA backend's environment knobs (docs/gpu.md), read once when the
-/// backend is made: which physics build (ICEDEM_GPU_FMAD), the profile
-/// (ICEDEM_GPU_PROFILE) and the force kernel's launch (ICEDEM_GPU_FORCE_*).
-/// None changes a result bit except ICEDEM_GPU_FMAD.
+/// The CUDA backend's environment knobs (docs/gpu.md), read and validated
+/// once when the backend is made (launch_tuning::readKnobs, plain C++): which
+/// physics build (ICEDEM_GPU_FMAD), the profile (ICEDEM_GPU_PROFILE), the
+/// tuner (ICEDEM_GPU_TUNE, ICEDEM_GPU_TUNE_CACHE) and explicit force-kernel
+/// launches (ICEDEM_GPU_FORCE_*, which override the tuner). None changes a
+/// result bit except ICEDEM_GPU_FMAD.
 #include <cstdio>
+#include <string>
 
 #include "for_each.cuh"
+#include "icedem/launch_tuning.hpp"
 #include "physics_launch.cuh"
 
 namespace icedem {
@@ -15,16 +19,21 @@ namespace gpu {
 struct GpuTuning {
   const PhysicsLaunchers* phys = nullptr;  ///< exact (default) or FMA-contracted physics
   bool profile = false;                    ///< ICEDEM_GPU_PROFILE
-  int force_bounds = 0;      ///< ICEDEM_GPU_FORCE_BOUNDS (0: force_shape, no launch bounds)
-  bool force_split = false;  ///< ICEDEM_GPU_FORCE_SPLIT: bond and contact halves as two kernels
-  LaunchShape force_shape;   ///< ICEDEM_GPU_FORCE_BLOCK / _BLOCKS_PER_SM / _CARVEOUT
+  launch_tuning::Knobs knobs;              ///< the environment, validated
+  /// The force kernel's launch in use: the knobs' or the default until the
+  /// tuner decided (at the first force evaluation, gpu_autotune.cu).
+  launch_tuning::ForceShape force;
+  bool decided = false;  ///< force is final (tuned, cached, or not to be tuned)
+  std::string line;      ///< the decision, as printed (launch_tuning::describe)
 
-  /// The defaults with the environment's overrides; throws std::runtime_error
-  /// naming the knob on a bad ICEDEM_GPU_FORCE_BOUNDS.
-  static GpuTuning fromEnvironment(int multiprocessors);
+  /// The environment's knobs; throws ConfigError naming a knob with a bad value.
+  static GpuTuning fromEnvironment();
   /// One line for the profile's header (device already printed by the caller).
   void describe(FILE* out) const;
 };
+
+/// LaunchShape of a shape without launch bounds on a device of `multiprocessors`.
+LaunchShape plainLaunch(const launch_tuning::ForceShape& f, int multiprocessors);
 
 }  // namespace gpu
 }  // namespace icedem

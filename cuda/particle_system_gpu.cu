@@ -61,7 +61,7 @@ ParticleSystemGPU::ParticleSystemGPU(int64_t global_count, int device)
   ICEDEM_CUDA_CHECK(cudaSetDevice(device));
   ICEDEM_CUDA_CHECK(cudaGetDeviceProperties(&d.prop, device));
   ICEDEM_CUDA_CHECK(cudaStreamCreateWithFlags(&d.stream, cudaStreamNonBlocking));
-  d.tune = gpu::GpuTuning::fromEnvironment(d.prop.multiProcessorCount);
+  d.tune = gpu::GpuTuning::fromEnvironment();
   d.phys = d.tune.phys;
   d.prof.on = d.tune.profile;
   d.reduce_out.reserve(8);
@@ -98,6 +98,12 @@ long long ParticleSystemGPU::copiesToDevice() const { return m_d->copies_to_devi
 const char* ParticleSystemGPU::arithmetic() const { return m_d->phys->name; }
 int ParticleSystemGPU::device() const { return m_d->device; }
 const char* ParticleSystemGPU::deviceName() const { return m_d->prop.name; }
+std::string ParticleSystemGPU::forceLaunch() const { return m_d->tune.force.name(); }
+const std::string& ParticleSystemGPU::forceLaunchDecision() const { return m_d->tune.line; }
+void ParticleSystemGPU::retuneForces() {
+  m_d->tune.decided = false;
+  m_d->tune.line.clear();
+}
 
 void ParticleSystemGPU::syncToDevice() {
   Device& d = *m_d;
@@ -193,6 +199,9 @@ void ParticleSystemGPU::kickDrift(const StepParams& s, double speed_mid) {
 void ParticleSystemGPU::computeForces(const StepParams& s, ForcePart part) {
   ensureDevice();
   Device& d = *m_d;
+  // The first evaluation (after the first neighbour build) decides the
+  // launch, measuring it unless told otherwise: outside the profile's time.
+  if (!d.tune.decided) d.tuneForces(s);
   gpu::Timed timed(d.prof, d.stream, gpu::kForces);
   d.last_touching = -1;
   const int32_t* list = nullptr;  // null: every owned particle
@@ -203,11 +212,7 @@ void ParticleSystemGPU::computeForces(const StepParams& s, ForcePart part) {
     if (n == 0) return;
     list = d.part_list[k].p;
   }
-  if (d.tune.force_bounds > 0)
-    d.phys->computeForcesBounded(d.v, s, d.tune.force_bounds, d.tune.force_split, list, n,
-                                 d.stream);
-  else
-    d.phys->computeForces(d.v, s, d.tune.force_shape, list, n, d.stream);
+  d.launchForces(d.tune.force, d.v, s, list, n);
 }
 
 std::vector<int32_t> ParticleSystemGPU::forcePartList(ForcePart part) {

@@ -20,6 +20,7 @@
 /// the whole-state copies transpose them.
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "icedem/particle_system.hpp"
@@ -89,6 +90,13 @@ class ParticleSystemGPU : public ParticleSystem {
   /// Device ordinal and name.
   int device() const;
   const char* deviceName() const;
+  /// The force kernel's launch: its name ("lb4", ...) and how it was decided
+  /// (the line printed at the first force evaluation; "" before it).
+  std::string forceLaunch() const;
+  const std::string& forceLaunchDecision() const;
+  /// Forgets the decision: the next force evaluation decides again, on the
+  /// state of then (tests: the tuner must leave a moving state untouched).
+  void retuneForces();
 
   struct Device;  ///< the device side (opaque outside particle_system_gpu.cu)
 

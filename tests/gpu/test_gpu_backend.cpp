@@ -14,6 +14,7 @@
 // 1e-10..6e-10 gave failures within 0.3% and mean load within 0.05% of
 // each other on this case; the bounds are 3% (at least 5 bonds) and 1%.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -21,10 +22,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "gpu_backend.hpp"
@@ -214,6 +218,149 @@ TEST(GpuBackend, WholeStateRoundTripIsExact) {
   if (isRoot())
     std::printf("[ gpu      ] %s on %s: tiny round trip %.3g MB each way\n", g.arithmetic(),
                 g.deviceName(), g.lastSyncBytes() / 1e6);
+}
+
+namespace {
+
+/// Sets (a value) or unsets (nullptr) environment variables for one scope.
+class ScopedEnv {
+ public:
+  explicit ScopedEnv(std::vector<std::pair<std::string, const char*>> vars) {
+    for (const auto& v : vars) {
+      const char* old = std::getenv(v.first.c_str());
+      m_old.emplace_back(v.first, old ? std::string(old) : std::string(), old != nullptr);
+      if (v.second)
+        setenv(v.first.c_str(), v.second, 1);
+      else
+        unsetenv(v.first.c_str());
+    }
+  }
+  ~ScopedEnv() {
+    for (const auto& o : m_old)
+      if (std::get<2>(o))
+        setenv(std::get<0>(o).c_str(), std::get<1>(o).c_str(), 1);
+      else
+        unsetenv(std::get<0>(o).c_str());
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  std::vector<std::tuple<std::string, std::string, bool>> m_old;
+};
+
+/// The tiny case on the GPU backend for `steps` steps under the environment
+/// `env` (the launch knobs), asking the tuner again at step `retune_at` (> 0)
+/// when the sheet moves and touches the pile, after removing the cache file
+/// `forget` (so it measures again); the whole state at the end.
+struct TinyRun {
+  ParticleStore state;
+  std::string launch, at_setup, mid_run;  ///< the shape; the decisions
+};
+TinyRun runTiny(int steps, int retune_at, std::vector<std::pair<std::string, const char*>> env,
+                const std::string& forget = "") {
+  ScopedEnv scoped(std::move(env));
+  Simulation sim(loadCase("tests/cases/tiny.toml", BackendKind::Cuda), Communicator::world(),
+                 quiet());
+  sim.setup();
+  ParticleSystemGPU& g = gpuOf(sim);
+  TinyRun r;
+  r.at_setup = g.forceLaunchDecision();
+  for (int k = 1; k <= steps; ++k) {
+    if (k == retune_at) {
+      if (!forget.empty()) std::filesystem::remove(forget);
+      g.retuneForces();
+      sim.step();
+      r.mid_run = g.forceLaunchDecision();
+      continue;
+    }
+    sim.step();
+  }
+  r.launch = g.forceLaunch();
+  g.syncToHost();
+  r.state = g.host();
+  return r;
+}
+
+/// The arrays of `a` that differ from `b` bit for bit ("" when none).
+std::string differingArrays(const ParticleStore& a, const ParticleStore& b) {
+  std::string out;
+  // (The macro's parameter names must not be words of its body.)
+#define ICEDEM_ARRAY(name, T_, empty_, slots_, rows_)                                    \
+  if (a.name.size() != b.name.size() ||                                                  \
+      std::memcmp(a.name.data(), b.name.data(), a.name.size() * sizeof(a.name[0])) != 0) \
+    out += std::string(out.size() ? ", " : "") + #name;
+  ICEDEM_ALL_ARRAYS
+#undef ICEDEM_ARRAY
+  return out;
+}
+
+}  // namespace
+
+// The launch tuner (cuda/gpu_autotune.cu) times the force kernel's
+// candidate shapes, which update bond and contact histories in place, on a
+// scratch copy of the state: a run that tunes, one that reads the choice
+// from the cache and one with each shape fixed by a knob must end in the
+// same state, bit for bit, as one that never tunes. The tuner is asked
+// again mid-run (velocities, contacts and pile contact nonzero), where a
+// timed launch on the real state would advance every history several
+// steps. On a GPU every shape is really another kernel (launch bounds,
+// block size, the split): this checks they compute the same bits.
+TEST(GpuBackend, TunedLaunchGivesTheSameBits) {
+  ICEDEM_REQUIRE_GPU();
+  const Communicator comm = Communicator::world();
+  // Past first contact (~590) and, on a GPU, past the first failure (858).
+  const bool emu = [] {
+    const std::unique_ptr<ParticleSystem> probe = makeParticleSystemGPU(1, 0);
+    return std::strstr(dynamic_cast<ParticleSystemGPU&>(*probe).deviceName(), "fake") != nullptr;
+  }();
+  const int steps = emu ? 640 : 900, retune_at = emu ? 620 : 700;
+  const std::string cache =
+      (std::filesystem::temp_directory_path() / ("icedem_tune_test_" + std::to_string(::getpid()) +
+                                                 "_" + std::to_string(comm.rank()) + ".json"))
+          .string();
+  std::filesystem::remove(cache);
+  const std::vector<std::pair<std::string, const char*>> no_knobs = {
+      {"ICEDEM_GPU_FORCE_BOUNDS", nullptr},   {"ICEDEM_GPU_FORCE_SPLIT", nullptr},
+      {"ICEDEM_GPU_FORCE_BLOCK", nullptr},    {"ICEDEM_GPU_FORCE_BLOCKS_PER_SM", nullptr},
+      {"ICEDEM_GPU_FORCE_CARVEOUT", nullptr}, {"ICEDEM_GPU_TUNE_CACHE", cache.c_str()}};
+  auto with = [&](std::vector<std::pair<std::string, const char*>> more) {
+    auto e = no_knobs;
+    e.insert(e.end(), more.begin(), more.end());
+    return e;
+  };
+  const TinyRun ref = runTiny(steps, 0, with({{"ICEDEM_GPU_TUNE", "0"}}));
+  EXPECT_EQ(ref.launch, "lb4");
+  EXPECT_NE(ref.at_setup.find("off"), std::string::npos) << ref.at_setup;
+  // Measured at setup (velocities zero) and again mid-run.
+  const TinyRun tuned = runTiny(steps, retune_at, with({{"ICEDEM_GPU_TUNE", "1"}}), cache);
+  EXPECT_NE(tuned.at_setup.find("measured"), std::string::npos) << tuned.at_setup;
+  EXPECT_NE(tuned.mid_run.find("measured"), std::string::npos) << tuned.mid_run;
+  EXPECT_EQ(differingArrays(tuned.state, ref.state), "") << "tuned (" << tuned.launch << ")";
+  const TinyRun cached = runTiny(steps, 0, with({{"ICEDEM_GPU_TUNE", "1"}}));
+  EXPECT_NE(cached.at_setup.find("from the cache"), std::string::npos) << cached.at_setup;
+  EXPECT_EQ(cached.launch, tuned.launch);
+  EXPECT_EQ(differingArrays(cached.state, ref.state), "") << "cached (" << cached.launch << ")";
+  // Every candidate fixed by its knobs (which override the tuner). In the
+  // emulation only the split runs other code than lb4.
+  const std::vector<const char*> knobs =
+      emu ? std::vector<const char*>{"4s"} : std::vector<const char*>{"5", "4s", "5s", "6s", "0"};
+  for (const char* knob : knobs) {
+    const std::string b(knob, 1);
+    const bool split = knob[1] == 's';
+    const TinyRun fixed = runTiny(steps, 0,
+                                  with({{"ICEDEM_GPU_TUNE", "1"},
+                                        {"ICEDEM_GPU_FORCE_BOUNDS", b.c_str()},
+                                        {"ICEDEM_GPU_FORCE_SPLIT", split ? "1" : "0"}}));
+    EXPECT_NE(fixed.at_setup.find("overrides the tuner"), std::string::npos) << fixed.at_setup;
+    EXPECT_EQ(differingArrays(fixed.state, ref.state), "") << "fixed " << fixed.launch;
+  }
+  if (isRoot())
+    std::printf(
+        "[ gpu      ] tuned launch %s: the same bits as lb4 and every candidate after %d "
+        "steps (%s)\n",
+        tuned.launch.c_str(), steps, tuned.mid_run.c_str());
+  std::filesystem::remove(cache);
 }
 
 TEST(GpuBackend, NeighbourListsAndFirstForcesMatchCpu) {

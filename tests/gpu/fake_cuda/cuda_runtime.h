@@ -5,6 +5,7 @@
 // plain heap memory, filled with 0x7F bytes on allocation (1.4e306 as a
 // double, 2139062143 as an int) so a field that was never uploaded shows.
 // Everything is synchronous: races are not emulated.
+#include <chrono>
 #include <cstddef>
 #include <cstdlib>
 #include <cstring>
@@ -29,6 +30,7 @@ struct cudaDeviceProp {
   char name[256];
   int multiProcessorCount;
   int l2CacheSize;
+  int major, minor;
 };
 struct FakeDim3 {
   unsigned x = 0, y = 0, z = 0;
@@ -95,6 +97,29 @@ inline cudaError_t cudaStreamCreateWithFlags(cudaStream_t* s, unsigned) {
   return cudaSuccess;
 }
 inline cudaError_t cudaStreamDestroy(cudaStream_t) { return cudaSuccess; }
+// Events (the launch tuner's timing): everything is synchronous, so an
+// event's time is the host's clock when it is recorded.
+struct FakeCudaEvent {
+  std::chrono::steady_clock::time_point t;
+};
+using cudaEvent_t = FakeCudaEvent*;
+inline cudaError_t cudaEventCreate(cudaEvent_t* e) {
+  *e = new FakeCudaEvent;
+  return cudaSuccess;
+}
+inline cudaError_t cudaEventDestroy(cudaEvent_t e) {
+  delete e;
+  return cudaSuccess;
+}
+inline cudaError_t cudaEventRecord(cudaEvent_t e, cudaStream_t = nullptr) {
+  e->t = std::chrono::steady_clock::now();
+  return cudaSuccess;
+}
+inline cudaError_t cudaEventSynchronize(cudaEvent_t) { return cudaSuccess; }
+inline cudaError_t cudaEventElapsedTime(float* ms, cudaEvent_t a, cudaEvent_t b) {
+  *ms = std::chrono::duration<float, std::milli>(b->t - a->t).count();
+  return cudaSuccess;
+}
 inline cudaError_t cudaSetDevice(int) { return cudaSuccess; }
 enum cudaFuncAttribute { cudaFuncAttributePreferredSharedMemoryCarveout = 9 };
 inline cudaError_t cudaGetDeviceCount(int* n) {
