@@ -10,7 +10,8 @@
 # `carry`). run unpacks it, prints the machine (os-release, glibc, nvidia-smi,
 # mpirun), then in order of importance: device bandwidth; the gpu tests at 1
 # rank (with the Bohai case) and at 2 ranks on one GPU; 1-vs-2-rank
-# histories (h5diff); icedem bench on Bohai (launch bounds, shapes, fma)
+# histories (h5diff); icedem bench on Bohai (the launch tuner's choice and
+# its time, then the explicit launch bounds, shapes, fma)
 # and the wind turbine case; 2 ranks on one GPU with and without the ghost
 # refresh overlapped; the CPU on the same machine; a Bohai run into
 # steady crushing, its length chosen from the measured speed; Nsight Compute
@@ -54,6 +55,8 @@ work="${GPU_CHECK_WORK:-/tmp/gpu-check-work}"
 # restarts the crushing run from its checkpoint on the same warm machine).
 [ "${GPU_CHECK_KEEP_WORK:-0}" = 1 ] || rm -rf "$work"
 mkdir -p "$work"
+# The launch tuner's cache (docs/gpu.md): this call's own, never the machine's.
+export ICEDEM_GPU_TUNE_CACHE="$work/gpu_tuning.json"
 log="$OUT/gpu-check.log"
 summary="$OUT/summary.txt"
 : > "$summary"
@@ -170,6 +173,18 @@ bench() {  # bench NAME CASE STEPS [VAR=value...]: icedem bench, its figures int
 best_env=()
 
 if want bench; then
+section "the launch tuner: Bohai with no launch knob (measured, then from the cache)"
+# The tuner times its candidates on the run's own state at the first force
+# evaluation and caches the choice (docs/gpu.md, "Launch shapes"); the
+# cache is this call's ($work), so the first run measures. Before the sweep:
+# best_env is empty.
+bench bohai_tuned inputs/bohai_hybrid.toml "$steps" ICEDEM_GPU_FMAD=0 ICEDEM_GPU_TUNE=1
+tuned_line=$(grep -h "^gpu tuning:" "$work/bench_bohai_tuned.txt" | head -n 1)
+note "tuner: ${tuned_line:-no tuner line (CPU backend in a dry run, or it failed)}"
+bench bohai_tuned_cached inputs/bohai_hybrid.toml 20 ICEDEM_GPU_FMAD=0 ICEDEM_GPU_TUNE=1
+note "tuner, second run: $(grep -h "^gpu tuning:" "$work/bench_bohai_tuned_cached.txt" | head -n 1)"
+tuned_choice=$(grep -Eo "force kernel [a-z0-9]+" <<< "$tuned_line" | awk '{print $3}')
+
 section "benchmarks on the GPU (double precision): force-kernel launch shapes"
 # NAME:BOUNDS[:BLOCK:BLOCKS_PER_SM:CARVEOUT]. BOUNDS 4, 5, 6: the force
 # kernel with __launch_bounds__(128, BOUNDS) (the rest is not used); 4s, 5s,
@@ -193,6 +208,8 @@ for sh in $shapes; do
   fi
 done
 note "best launch shape: $best_name (${best_env[*]}), $best_ps particle-steps/s"
+# The sweep's names are the tuner's shape names (launch_tuning.hpp).
+note "the tuner chose ${tuned_choice:-n/a} at start-up; the sweep's best over $steps steps: ${best_name:-n/a}"
 echo "$best_ps" > "$work/ps_bohai_best"
 # GPU_CHECK_BENCH_EXTRA=0 skips the FMA variant.
 if [ "$dry" != 1 ] && [ "${GPU_CHECK_BENCH_EXTRA:-1}" = 1 ]; then
