@@ -389,14 +389,17 @@ if [ "$dry" = 1 ] || [ -z "$ncu_bin" ]; then
   note "ncu: not run ($([ "$dry" = 1 ] && echo "dry run" || echo "no ncu on this machine"))"
 else
   # The force kernel of the first step (the setup's is skipped), at the best
-  # launch shape found above (exported), with DRAM byte counts.
+  # launch shape found above (exported), with DRAM byte counts. Without
+  # that shape (part bench not run) the tuner is off: its timed launches
+  # would be the first ComputeForces kernels.
+  ncu_tune=1; [ ${#best_env[@]} -gt 0 ] || ncu_tune=0
   # ncu itself runs without the bundle's libraries; icedem gets them back.
   limit 150 mpirun -np 1 env -u LD_LIBRARY_PATH "$ncu_bin" --clock-control none --target-processes all \
     --kernel-name-base demangled --kernel-name 'regex:ComputeForces' --launch-skip 1 --launch-count 1 \
     --section SpeedOfLight --section MemoryWorkloadAnalysis --section MemoryWorkloadAnalysis_Tables \
     --section Occupancy --section LaunchStats --section SchedulerStats --section WarpStateStats \
     --metrics dram__bytes_read.sum,dram__bytes_write.sum,l1tex__t_sectors_pipe_lsu_mem_global_op_ld.sum,l1tex__t_requests_pipe_lsu_mem_global_op_ld.sum,l1tex__t_sectors_pipe_lsu_mem_global_op_st.sum \
-    env LD_LIBRARY_PATH="$LD_LIBRARY_PATH" "$(command -v icedem)" bench inputs/bohai_hybrid.toml \
+    env LD_LIBRARY_PATH="$LD_LIBRARY_PATH" ICEDEM_GPU_TUNE=$ncu_tune "$(command -v icedem)" bench inputs/bohai_hybrid.toml \
     --backend cuda --steps 2 > "$OUT/ncu.txt" 2>&1
   rc=$?
   note "ncu: rc=$rc, report summary in ncu.txt ($(grep -c 'forEachKernel' "$OUT/ncu.txt" 2>/dev/null || echo 0) kernel sections)"
