@@ -375,9 +375,9 @@ Decision decide(const Knobs& knobs, const CacheKey& key, const Measure& measure,
     d.shape = defaultShape();
     return d;
   }
-  std::string warning;
+  std::string read_warning, warning;
   CacheEntry cached;
-  if (readCache(knobs.cache_path, key, cached, warning)) {
+  if (readCache(knobs.cache_path, key, cached, read_warning)) {
     d.source = Source::Cache;
     parseShapeName(cached.shape, d.shape);
     d.medians_ms = cached.medians_ms;
@@ -393,6 +393,7 @@ Decision decide(const Knobs& knobs, const CacheKey& key, const Measure& measure,
     d.source = Source::Default;
     d.shape = defaultShape();
     d.note = "nothing to measure";
+    if (!read_warning.empty()) d.note += "; " + read_warning;
     return d;
   }
   d.source = Source::Measured;
@@ -406,7 +407,8 @@ Decision decide(const Knobs& knobs, const CacheKey& key, const Measure& measure,
   } else {
     d.note = warning;
   }
-  if (!warning.empty() && d.note.find(warning) == std::string::npos) d.note += "; " + warning;
+  // A damaged cache was replaced by this write: say so.
+  if (!read_warning.empty()) d.note += "; " + read_warning;
   return d;
 }
 

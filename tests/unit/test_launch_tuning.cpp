@@ -342,12 +342,20 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
   std::string w;
   EXPECT_FALSE(readCache(cache, empty, got, w));
 
+  // A damaged cache: measured, rewritten, and the line says why.
+  std::ofstream(cache, std::ios::trunc) << "not json";
+  d = decide(on, key, measure, zeroClock);
+  EXPECT_EQ(d.source, Source::Measured);
+  EXPECT_EQ(calls, 3);
+  EXPECT_NE(describe(d).find("damaged"), std::string::npos) << describe(d);
+  EXPECT_TRUE(readCache(cache, key, got, w)) << w;
+
   // No cache at all: measured every time.
   const Knobs none = readKnobs(fakeEnv({{"ICEDEM_GPU_TUNE_CACHE", "none"}}));
   base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51};
   decide(none, key, measure, zeroClock);
   d = decide(none, key, measure, zeroClock);
   EXPECT_EQ(d.source, Source::Measured);
-  EXPECT_EQ(calls, 4);
+  EXPECT_EQ(calls, 5);
   fs::remove_all(dir);
 }
