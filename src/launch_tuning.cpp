@@ -94,6 +94,13 @@ bool parseShapeName(const std::string& name, ForceShape& out) {
   return true;
 }
 
+// The launch without tuning (docs/benchmarks.md, run 4). With the
+// slot-major layout every slot access is coalesced and the kernel is
+// latency-bound: more resident warps pay, even at the price of spills.
+// Measured on an H100 (Bohai, 2026-12-15): lb4 (at most 128 registers a
+// thread, 16 warps per SM) 1.33 ms; b128 (no bounds: 162 registers, 12
+// warps) 1.50 ms; 192 threads and one block per SM (the best of the
+// particle-major layout) 2.54 ms.
 ForceShape defaultShape() { return ForceShape{}; }
 
 std::vector<ForceShape> candidates() {

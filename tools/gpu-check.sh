@@ -33,7 +33,9 @@ if [ "$mode" = prepare ]; then
   cmake -S . -B build-cuda -G Ninja -DCMAKE_BUILD_TYPE=Release -DICEDEM_CUDA=ON \
         -DCMAKE_CUDA_COMPILER="$nvcc" > /dev/null
   ninja -C build-cuda -j "${JOBS:-2}" icedem gpu_tests gpu_tests_emulated gpu_bandwidth
-  grep -qx '/.devbundle/' .git/info/exclude 2>/dev/null || echo /.devbundle/ >> .git/info/exclude
+  # (In a worktree .git is a file: ask git where the exclude file is.)
+  exclude="$(git rev-parse --git-path info/exclude)"
+  grep -qx '/.devbundle/' "$exclude" 2>/dev/null || echo /.devbundle/ >> "$exclude"
   rm -rf .devbundle/bundle
   mkdir -p .devbundle
   bins=(build-cuda/icedem build-cuda/tests/gpu_tests build-cuda/tests/gpu_tests_emulated
@@ -182,7 +184,8 @@ bench bohai_tuned inputs/bohai_hybrid.toml "$steps" ICEDEM_GPU_FMAD=0 ICEDEM_GPU
 tuned_line=$(grep -h "^gpu tuning:" "$work/bench_bohai_tuned.txt" | head -n 1)
 note "tuner: ${tuned_line:-no tuner line (CPU backend in a dry run, or it failed)}"
 bench bohai_tuned_cached inputs/bohai_hybrid.toml 20 ICEDEM_GPU_FMAD=0 ICEDEM_GPU_TUNE=1
-note "tuner, second run: $(grep -h "^gpu tuning:" "$work/bench_bohai_tuned_cached.txt" | head -n 1)"
+cached_line=$(grep -h "^gpu tuning:" "$work/bench_bohai_tuned_cached.txt" | head -n 1)
+note "tuner, second run: ${cached_line:-no tuner line}"
 tuned_choice=$(grep -Eo "force kernel [a-z0-9]+" <<< "$tuned_line" | awk '{print $3}')
 
 section "benchmarks on the GPU (double precision): force-kernel launch shapes"
