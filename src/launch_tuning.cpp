@@ -120,16 +120,6 @@ const char* envValue(const Environment& env, const char* name) {
   return v && *v ? v : nullptr;  // VAR= (empty) counts as unset
 }
 
-bool flag(const Environment& env, const char* name, bool fallback, const std::string& what) {
-  const char* v = envValue(env, name);
-  if (!v) return fallback;
-  const std::string s = v;
-  if (s == "0") return false;
-  if (s == "1") return true;
-  throw ConfigError(name, "\"" + s + "\"",
-                    "must be 0 or 1 (" + what + "); unset it for the default");
-}
-
 int integer(const Environment& env, const char* name, int lo, int hi, const std::string& what,
             bool (*ok)(int) = nullptr) {
   const std::string s = envValue(env, name);
@@ -143,10 +133,12 @@ int integer(const Environment& env, const char* name, int lo, int hi, const std:
 
 Knobs readKnobs(const Environment& env) {
   Knobs k;
-  k.fmad = flag(env, "ICEDEM_GPU_FMAD", false, "1: physics kernels with FMA contraction");
-  k.profile = flag(env, "ICEDEM_GPU_PROFILE", false, "1: per-method wall times at exit");
-  k.tune = flag(env, "ICEDEM_GPU_TUNE", true,
-                "1: the force kernel's launch measured at start-up, 0: the default launch");
+  k.fmad =
+      environmentFlag(env, "ICEDEM_GPU_FMAD", false, "1: physics kernels with FMA contraction");
+  k.profile = environmentFlag(env, "ICEDEM_GPU_PROFILE", false, "1: per-method wall times at exit");
+  k.tune =
+      environmentFlag(env, "ICEDEM_GPU_TUNE", true,
+                      "1: the force kernel's launch measured at start-up, 0: the default launch");
   k.cache_path = cachePath(env);
 
   ForceShape s = defaultShape();
@@ -166,8 +158,9 @@ Knobs readKnobs(const Environment& env) {
                         "per multiprocessor); unset it for the default (4)");
     s.bounds = b[0] - '0';
   }
-  s.split = flag(env, "ICEDEM_GPU_FORCE_SPLIT", false,
-                 "1: the force body as two kernels, with ICEDEM_GPU_FORCE_BOUNDS 4, 5 or 6");
+  s.split =
+      environmentFlag(env, "ICEDEM_GPU_FORCE_SPLIT", false,
+                      "1: the force body as two kernels, with ICEDEM_GPU_FORCE_BOUNDS 4, 5 or 6");
   if (s.split && s.bounds == 0)
     throw ConfigError("ICEDEM_GPU_FORCE_SPLIT", "\"1\"",
                       "the split kernels have launch bounds: set ICEDEM_GPU_FORCE_BOUNDS to 4, 5 "
@@ -201,6 +194,22 @@ Knobs readKnobs(const Environment& env) {
   }
   k.shape = s;
   return k;
+}
+
+bool environmentFlag(const Environment& env, const char* name, bool fallback,
+                     const std::string& what) {
+  const char* v = envValue(env, name);
+  if (!v) return fallback;
+  const std::string s = v;
+  if (s == "0") return false;
+  if (s == "1") return true;
+  throw ConfigError(name, "\"" + s + "\"",
+                    "must be 0 or 1 (" + what + "); unset it for the default");
+}
+
+bool environmentFlag(const char* name, bool fallback, const std::string& what) {
+  return environmentFlag([](const char* n) -> const char* { return std::getenv(n); }, name,
+                         fallback, what);
 }
 
 Knobs readKnobs() {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "icedem/core/scoped_timer.hpp"
+#include "icedem/launch_tuning.hpp"
 #ifdef ICEDEM_HAVE_CUDA
 #include "gpu_backend.hpp"  // cuda/: the CUDA backend's factory, plain C++
 #endif
@@ -48,7 +49,9 @@ Simulation::Simulation(const Config& c, const Communicator& comm, RunOptions opt
       m_comm.localSize() > gpuDeviceCount())
     m_overlap_ghosts = false;
 #endif
-  if (const char* e = std::getenv("ICEDEM_GHOST_OVERLAP")) m_overlap_ghosts = std::string(e) != "0";
+  m_overlap_ghosts =
+      launch_tuning::environmentFlag("ICEDEM_GHOST_OVERLAP", m_overlap_ghosts,
+                                     "1: Interior forces while the ghost refresh travels");
   if (c.run.cuda_aware_mpi) {
     if (!m_system->hasDeviceState())
       throw std::runtime_error(

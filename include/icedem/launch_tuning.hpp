@@ -65,6 +65,12 @@ struct Knobs {
 using Environment = std::function<const char*(const char*)>;
 Knobs readKnobs(const Environment& env);
 Knobs readKnobs();  ///< from the process environment
+/// An on/off environment variable: unset or empty gives `fallback`, "0" and
+/// "1" give false and true, anything else throws ConfigError naming the
+/// variable, the value and `what` 1 means. (Also ICEDEM_GHOST_OVERLAP.)
+bool environmentFlag(const Environment& env, const char* name, bool fallback,
+                     const std::string& what);
+bool environmentFlag(const char* name, bool fallback, const std::string& what);
 
 /// The cache file: ICEDEM_GPU_TUNE_CACHE, else $XDG_CACHE_HOME/icedem/
 /// gpu_tuning.json, else $HOME/.cache/icedem/gpu_tuning.json; "" when none

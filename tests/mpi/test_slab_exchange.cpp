@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <map>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -241,6 +243,27 @@ TEST(SlabExchange, TooManyRanksIsAnErrorBeforeAnyWork) {
   // the ghost width 2r + skin = 0.0538 m for 100 ranks.
   EXPECT_THROW(SlabDecomposition(100, 0.0, 0.5, 0.0538), std::runtime_error);
   EXPECT_NO_THROW(SlabDecomposition(3, 0.0, 0.5, 0.0538));
+}
+
+TEST(SlabExchange, ABadGhostOverlapValueIsAnErrorNamingIt) {
+  // ICEDEM_GHOST_OVERLAP chooses between two paths of the same bits
+  // (docs/gpu.md); a value other than 0 or 1 must not silently pick one.
+  const Communicator comm = Communicator::world();
+  const Config c = loadConfig(ICEDEM_SOURCE_DIR "/tests/cases/tiny.toml");
+  RunOptions ro;
+  ro.write_history = false;
+  ro.progress = false;
+  ASSERT_EQ(setenv("ICEDEM_GHOST_OVERLAP", "yes", 1), 0);
+  try {
+    Simulation sim(c, comm, ro);
+    ADD_FAILURE() << "ICEDEM_GHOST_OVERLAP=yes was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("ICEDEM_GHOST_OVERLAP"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0 or 1"), std::string::npos) << e.what();
+  }
+  ASSERT_EQ(setenv("ICEDEM_GHOST_OVERLAP", "0", 1), 0);
+  EXPECT_NO_THROW(Simulation(c, comm, ro));
+  unsetenv("ICEDEM_GHOST_OVERLAP");
 }
 
 TEST(SlabExchange, RebalanceCutsAtEqualCost) {
