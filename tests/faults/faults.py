@@ -39,7 +39,7 @@ SKIP = 77
 END = 0.02  # [s] of tiny.toml: contact at ~0.011 s, bond failures from ~0.013 s
 # Runs that a fault must meet still stepping, however fast the machine: the
 # fault comes ~1 s after a mark (a file appearing), the run lasts far longer.
-LONG = 0.05
+LONG = 0.15  # 0.05 s finished within the second on 2 ranks after the 2026-12-17 speed-ups
 
 
 def fail(msg):
