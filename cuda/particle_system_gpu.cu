@@ -281,17 +281,6 @@ RebuildCheck ParticleSystemGPU::rebuildCheck(double half_skin) {
   return c;
 }
 
-double ParticleSystemGPU::maxForceSq() {
-  ensureDevice();
-  Device& d = *m_d;
-  gpu::Timed timed(d.prof, d.stream, gpu::kDisplacement);
-  const int n = d.v.n_owned;
-  if (n == 0) return 0.0;
-  double* out = d.scratch.reserve(static_cast<size_t>(n));
-  forEachDevice(n, ForceSq{d.v, out}, d.stream);
-  return maxOf(out, n);
-}
-
 double ParticleSystemGPU::maxDisplacementSq() {
   ensureDevice();
   Device& d = *m_d;
@@ -312,19 +301,6 @@ double ParticleSystemGPU::maxSpeedSq() {
   // Not a physics launch (no FMA variant needed): the guard's maximum only.
   double* out = d.scratch.reserve(static_cast<size_t>(n));
   forEachDevice(n, SpeedSq{d.v, out}, d.stream);
-  return maxOf(out, n);
-}
-
-double ParticleSystemGPU::maxAllowanceOverrun(double half_skin) {
-  ensureDevice();
-  Device& d = *m_d;
-  gpu::Timed timed(d.prof, d.stream, gpu::kDisplacement);
-  const int n = d.v.n_owned;
-  if (n == 0) return -HUGE_VAL;
-  // Not a physics launch: it schedules the checks only (the rebuild test is
-  // maxDisplacementSq's, the exact physics build's).
-  double* out = d.scratch.reserve(static_cast<size_t>(n));
-  forEachDevice(n, AllowanceOverrun{d.v, half_skin * half_skin, out}, d.stream);
   return maxOf(out, n);
 }
 

@@ -56,8 +56,6 @@ class ParticleSystemGPU : public ParticleSystem {
   void kick(const StepParams& s) override;
   double maxDisplacementSq() override;
   double maxSpeedSq() override;
-  double maxAllowanceOverrun(double half_skin) override;
-  double maxForceSq() override;
   RebuildCheck rebuildCheck(double half_skin) override;
   StepCounts counts() override;
   void tallyCounts() override;

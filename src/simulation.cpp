@@ -248,7 +248,7 @@ NeighborBuild Simulation::neighborBuild() const {
 // element far beyond the largest acceleration before it snapped), so each
 // batched check verifies the last one's bound afterwards: if every particle
 // moved at most G d(k), the largest overrun grew by at most G d(k). A check
-// that finds it grew more (checkBoundFailed) counts a miss, doubles G for
+// that finds it grew more (verifyCheckBound) counts a miss, doubles G for
 // the rest of the run (every rank agrees: the values are the agreed maxima)
 // and says so on rank 0; a miss whose particle is already past its
 // allowance was a late rebuild, said too. Near the limit (k = 1) every step
@@ -276,12 +276,12 @@ int64_t Simulation::checkInterval(const RebuildCheck& c, double* bound) const {
   return k;
 }
 
-bool Simulation::checkBoundFailed(const RebuildCheck& all) {
-  if (!(m_check_bound > 0.0)) return false;  // the last check was not batched
+void Simulation::verifyCheckBound(const RebuildCheck& all) {
+  if (!(m_check_bound > 0.0)) return;  // the last check was not batched
   const double grew = all.overrun - m_check_overrun;
   const double bound = m_check_bound;
   m_check_bound = 0.0;
-  if (!(grew > bound)) return false;
+  if (!(grew > bound)) return;
   ++m_timers.check_bound_misses;
   const bool late = all.overrun > 0.0;
   m_timers.late_rebuilds += late;
@@ -294,7 +294,6 @@ bool Simulation::checkBoundFailed(const RebuildCheck& all) {
                  late ? " (a particle was past its allowance: this rebuild came late)" : "",
                  2.0 * m_check_growth, m_check_growth);
   m_check_growth *= 2.0;
-  return true;
 }
 
 void Simulation::phaseKickDrift() {
@@ -315,7 +314,7 @@ bool Simulation::phaseRebuildCheck() {
     ScopedTimer timer(m_timers.comm);
     all = m_exchange->agree(local);
   }
-  checkBoundFailed(all);
+  verifyCheckBound(all);
   const double half_skin = 0.5 * m_model.skin;
   // Written so that a NaN displacement rebuilds too, where the guard stops it.
   if (!(all.excess2 <= half_skin * half_skin)) return true;

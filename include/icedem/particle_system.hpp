@@ -85,15 +85,9 @@ class ParticleSystem {
   /// Largest squared speed of an owned particle; +infinity where a velocity
   /// is not finite (the run-time guard, physics.md §2).
   virtual double maxSpeedSq();
-  /// Largest AllowanceOverrun of an owned particle (-infinity for none): how
-  /// far the worst is past its rebuild allowance at half skin `half_skin`.
-  virtual double maxAllowanceOverrun(double half_skin);
-  /// Largest squared force of an owned particle (last evaluation; +infinity
-  /// where one is not finite).
-  virtual double maxForceSq();
-  /// The four maxima of a rebuild check over the owned particles
-  /// (maxDisplacementSq, maxAllowanceOverrun, maxSpeedSq, maxForceSq); on the
-  /// GPU in one round trip.
+  /// The four maxima of a rebuild check over the owned particles (the
+  /// DisplacementSq, AllowanceOverrun at half skin `half_skin`, SpeedSq and
+  /// ForceSq bodies; overrun -infinity for none); on the GPU in one round trip.
   virtual RebuildCheck rebuildCheck(double half_skin);
   /// This step's counts (after computeForces).
   virtual StepCounts counts();

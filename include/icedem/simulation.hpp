@@ -52,7 +52,7 @@ struct StepTimers {
   int64_t rebuilds = 0, migrated = 0;
   int64_t checks = 0;  ///< rebuild checks that found no rebuild due (the others are rebuilds)
   /// Batched rebuild checks whose bound a later check found exceeded
-  /// (Simulation::checkBoundFailed), and those of them that were late.
+  /// (Simulation::verifyCheckBound), and those of them that were late.
   int64_t check_bound_misses = 0, late_rebuilds = 0;
 };
 
@@ -170,7 +170,7 @@ class Simulation {
   int64_t checkInterval(const RebuildCheck& c, double* bound) const;
   /// Verifies the last batched check's bound against this check's overrun;
   /// on a miss counts it, doubles m_check_growth and says so.
-  bool checkBoundFailed(const RebuildCheck& all);
+  void verifyCheckBound(const RebuildCheck& all);
   StepParams stepParams() const;
   /// The run-time guard (physics.md §2): throws CollectiveError on every
   /// rank when an owned element is faster than run.max_speed_factor x

@@ -75,24 +75,18 @@ double ParticleSystem::maxDisplacementSq() {
 
 double ParticleSystem::maxSpeedSq() { return maxOverOwned<SpeedSq>(m_host.view(), m_scratch); }
 
-double ParticleSystem::maxForceSq() { return maxOverOwned<ForceSq>(m_host.view(), m_scratch); }
-
 RebuildCheck ParticleSystem::rebuildCheck(double half_skin) {
+  ParticleView v = m_host.view();
   RebuildCheck c;
   c.excess2 = maxDisplacementSq();
-  c.overrun = maxAllowanceOverrun(half_skin);
   c.speed2 = maxSpeedSq();
-  c.force2 = maxForceSq();
-  return c;
-}
-
-double ParticleSystem::maxAllowanceOverrun(double half_skin) {
-  ParticleView v = m_host.view();
+  c.force2 = maxOverOwned<ForceSq>(v, m_scratch);
+  // The overrun is negative while there is room: its maximum starts at -inf.
   m_scratch.resize(static_cast<size_t>(v.n_owned));
   forEachHost(v.n_owned, AllowanceOverrun{v, half_skin * half_skin, m_scratch.data()});
-  double m = -HUGE_VAL;
-  for (double d : m_scratch) m = std::max(m, d);
-  return m;
+  c.overrun = -HUGE_VAL;
+  for (double d : m_scratch) c.overrun = std::max(c.overrun, d);
+  return c;
 }
 
 StepCounts ParticleSystem::counts() {
