@@ -27,7 +27,8 @@ set_tests_properties(info_json PROPERTIES LABELS unit)
 set(ICEDEM_MPIRUN ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG})
 set(ICEDEM_MPIFLAGS --allow-run-as-root --oversubscribe --bind-to none)
 add_executable(mpi_tests mpi/mpi_main.cpp mpi/test_slab_exchange.cpp mpi/test_sheet_at_rest.cpp
-                         mpi/test_energy_conservation.cpp mpi/test_rebuild_schedule.cpp)
+                         mpi/test_energy_conservation.cpp mpi/test_rebuild_schedule.cpp
+                         mpi/test_fused_forces.cpp)
 target_link_libraries(mpi_tests PRIVATE icedem_core GTest::gtest)
 target_compile_options(mpi_tests PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS})
 target_compile_definitions(mpi_tests PRIVATE ICEDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -42,13 +42,19 @@ class PairLists {
   /// force part of each owned particle (halo[i] = 1: reads a ghost). A pair
   /// is evaluated by its end of lowest (part, local index), ghosts last: a
   /// pair lies in the part of its evaluating end, and an Interior
-  /// particle's pairs are all in the Interior part.
+  /// particle's pairs are all in the Interior part. The lists are grouped
+  /// by evaluating end, in (part, index) order: its position in the fused
+  /// sweep (FusedSchedule).
   void build(const ParticleView& v, const int32_t* halo);
 
   /// Pairs of part 0 (Interior) then part 1 (Halo): [begin(0), begin(1)),
   /// [begin(1), begin(2)).
   int bondBegin(int part) const { return m_bond_begin[part]; }
   int contactBegin(int part) const { return m_contact_begin[part]; }
+  /// Evaluator positions of part 0 then part 1 (the fused sweep's,
+  /// FusedSchedule): [positionBegin(part), positionBegin(part + 1)).
+  int positionBegin(int part) const { return m_position_begin[part]; }
+  FusedSchedule schedule() const;
 
   /// Starts a step (before the first pair pass).
   void beginStep() { m_record_count = 0; }
@@ -74,11 +80,15 @@ class PairLists {
   std::vector<int8_t> m_bond_fail;
   std::vector<int32_t> m_nbr_end;
   std::vector<int32_t> m_contact_rec;
+  // The fused sweep's schedule (FusedSchedule), per evaluator position.
+  std::vector<int32_t> m_order, m_bond_at, m_contact_at, m_lo;
+  void buildLowestPositions();
   // Only the records of touching pairs are written: the pages of the
   // unused rest are never touched.
   ScratchArray<ContactRecord> m_records;
   int32_t m_record_count = 0;
   int m_bond_begin[3] = {0, 0, 0}, m_contact_begin[3] = {0, 0, 0};
+  int m_position_begin[3] = {0, 0, 0};
 };
 
 }  // namespace icedem

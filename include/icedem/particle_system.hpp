@@ -77,6 +77,13 @@ class ParticleSystem {
   /// and a Halo particle are evaluated in the Interior part).
   virtual void computeForces(const StepParams& s, ForcePart part);
   void computeForces(const StepParams& s) { computeForces(s, ForcePart::All); }
+  /// The CPU's evaluation: the fused sweep (default, or ICEDEM_CPU_FUSED=1)
+  /// or the two passes (0); `chunks` > 0 fixes the sweep's chunk count
+  /// (kernels/pair_forces.hpp; tests), 0 takes one a thread. The same bits.
+  void setFusedForces(bool fused, int chunks = 0) {
+    m_fused = fused;
+    m_fused_chunks = chunks;
+  }
   /// The owned particles of a part, ascending, on the host (tests, counts).
   virtual std::vector<int32_t> forcePartList(ForcePart part);
   virtual void kick(const StepParams& s);
@@ -180,6 +187,9 @@ class ParticleSystem {
   virtual void unpackGhostRefresh(int side, int first, int n);
 
  protected:
+  /// The fused sweep over evaluator positions [first, last), in chunks.
+  void fusedForces(const FusedForces& body, int first, int last);
+
   ParticleStore m_host;
   int64_t m_global_count;
   std::vector<int32_t> m_local_of_gid;  ///< dense map gid -> local index (-1 absent)
@@ -188,9 +198,11 @@ class ParticleSystem {
   std::vector<int32_t> m_halo_mark, m_interior_mark;      ///< MarkHaloDependent, per owned particle
   std::vector<int32_t> m_part_list[2];                    ///< Interior, Halo particles (ascending)
   std::vector<double> m_refresh_out[2], m_refresh_in[2];  ///< ghost refresh, per side
-  PairLists m_pairs;   ///< the CPU's once-per-pair force evaluation (kernels/pair_forces.hpp)
-  StepCounts m_tally;  ///< tallyCounts since takeCounts
-  PileState m_pile{};  ///< the pile (pileState())
+  PairLists m_pairs;    ///< the CPU's once-per-pair force evaluation (kernels/pair_forces.hpp)
+  bool m_fused = true;  ///< setFusedForces
+  int m_fused_chunks = 0;
+  StepCounts m_tally;                 ///< tallyCounts since takeCounts
+  PileState m_pile{};                 ///< the pile (pileState())
   std::vector<int32_t> m_touching;    ///< advancePile's list
   bool m_owned_in_gid_order = false;  ///< at the last buildNeighbors
 };

@@ -40,11 +40,20 @@ void PairLists::build(const ParticleView& v, const int32_t* halo) {
   m_bond_pairs.clear();
   m_contact_pairs.clear();
   m_nbr_end.assign(static_cast<size_t>(no) * kMaxNeighbors, -1);
+  m_order.clear();
+  m_bond_at.clear();
+  m_contact_at.clear();
   for (int pass = 0; pass < 2; ++pass) {
     m_bond_begin[pass] = static_cast<int>(m_bond_pairs.size());
     m_contact_begin[pass] = static_cast<int>(m_contact_pairs.size());
+    m_position_begin[pass] = static_cast<int>(m_order.size());
     for (int i = 0; i < no; ++i) {
       if (part(i) != pass) continue;
+      // Its evaluator position: the pairs it lists (e0 = i, pushed only
+      // here) follow, so the lists are grouped by position.
+      m_order.push_back(i);
+      m_bond_at.push_back(static_cast<int32_t>(m_bond_pairs.size()));
+      m_contact_at.push_back(static_cast<int32_t>(m_contact_pairs.size()));
       const int64_t gi = v.gid[i];
       for (int k = 0; k < kMaxBonds; ++k) {
         const int slot = bondSlot(v, i, k);
@@ -70,6 +79,10 @@ void PairLists::build(const ParticleView& v, const int32_t* halo) {
   }
   m_bond_begin[2] = static_cast<int>(m_bond_pairs.size());
   m_contact_begin[2] = static_cast<int>(m_contact_pairs.size());
+  m_position_begin[2] = static_cast<int>(m_order.size());
+  m_bond_at.push_back(static_cast<int32_t>(m_bond_pairs.size()));
+  m_contact_at.push_back(static_cast<int32_t>(m_contact_pairs.size()));
+  buildLowestPositions();
   m_bond_end.resize(static_cast<size_t>(no) * kMaxBonds);
   m_bond_fail.assign(static_cast<size_t>(no) * kMaxBonds, 0);
   m_contact_rec.assign(m_contact_pairs.size(), -1);
@@ -77,6 +90,37 @@ void PairLists::build(const ParticleView& v, const int32_t* halo) {
   m_owned = no;
   m_total = v.n_total;
   m_built = true;
+}
+
+void PairLists::buildLowestPositions() {
+  // lo of a position: the lowest evaluator position among the pairs whose
+  // results its particle's gather reads (FusedForces): its own pairs (at
+  // its position) and the two-sided pairs it is e1 of (at the partner's,
+  // always lower: the evaluator is the end of lower position).
+  const int n = static_cast<int>(m_order.size());
+  std::vector<int32_t> position_of(static_cast<size_t>(n), -1);  // every owned particle has one
+  for (int k = 0; k < n; ++k) position_of[static_cast<size_t>(m_order[static_cast<size_t>(k)])] = k;
+  m_lo.resize(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) m_lo[static_cast<size_t>(k)] = k;
+  for (int k = 0; k < n; ++k) {
+    const size_t sk = static_cast<size_t>(k);
+    for (int m = m_bond_at[sk]; m < m_bond_at[sk + 1]; ++m) {
+      const BondPair& b = m_bond_pairs[static_cast<size_t>(m)];
+      if (b.s1 < 0) continue;  // one-sided: e1's gather does not read it
+      int32_t& lo = m_lo[static_cast<size_t>(position_of[static_cast<size_t>(b.e1)])];
+      lo = std::min(lo, static_cast<int32_t>(k));
+    }
+    for (int m = m_contact_at[sk]; m < m_contact_at[sk + 1]; ++m) {
+      const ContactPair& c = m_contact_pairs[static_cast<size_t>(m)];
+      if (!c.two_sided) continue;
+      int32_t& lo = m_lo[static_cast<size_t>(position_of[static_cast<size_t>(c.e1)])];
+      lo = std::min(lo, static_cast<int32_t>(k));
+    }
+  }
+}
+
+FusedSchedule PairLists::schedule() const {
+  return {m_order.data(), m_bond_at.data(), m_contact_at.data(), m_lo.data()};
 }
 
 PairView PairLists::view() {
@@ -94,11 +138,13 @@ PairView PairLists::view() {
 
 double PairLists::bytesPerParticle() {
   // Bond records and causes per slot, a neighbour end per slot, half the
-  // bonds and neighbours as pairs, and a record for every pair that can
-  // hold a contact slot (the records of pairs apart are never touched).
+  // bonds and neighbours as pairs, a record for every pair that can hold a
+  // contact slot (the records of pairs apart are never touched), and the
+  // fused sweep's four words per position.
   const double bond = kMaxBonds * (sizeof(BondEnd) + 1.0) + kMaxBonds / 2.0 * sizeof(BondPair);
   const double pairs = kMaxNeighbors / 2.0 * (sizeof(ContactPair) + 4.0);
-  return bond + kMaxNeighbors * 4.0 + pairs + kMaxContacts / 2.0 * sizeof(ContactRecord);
+  const double schedule = 4 * sizeof(int32_t);  // order, bond_at, contact_at, lo
+  return bond + kMaxNeighbors * 4.0 + pairs + kMaxContacts / 2.0 * sizeof(ContactRecord) + schedule;
 }
 
 }  // namespace icedem

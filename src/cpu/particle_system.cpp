@@ -11,11 +11,20 @@
 #include "icedem/kernels/neighbors.hpp"
 #include "icedem/kernels/pack.hpp"
 #include "icedem/kernels/pile_update.hpp"
+#include "icedem/launch_tuning.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace icedem {
 
 ParticleSystem::ParticleSystem(int64_t global_count)
-    : m_global_count(global_count), m_local_of_gid(static_cast<size_t>(global_count), -1) {}
+    : m_global_count(global_count),
+      m_local_of_gid(static_cast<size_t>(global_count), -1),
+      m_fused(launch_tuning::environmentFlag(
+          "ICEDEM_CPU_FUSED", true,
+          "1: the CPU's pairs and gathers in one sweep, 0: two passes; the same bits")) {}
 
 void ParticleSystem::kickDrift(const StepParams& s, double speed_mid) {
   ParticleView v = m_host.view();
@@ -31,6 +40,11 @@ void ParticleSystem::computeForces(const StepParams& s, ForcePart part) {
   if (part != ForcePart::Halo) m_pairs.beginStep();
   const PairView q = m_pairs.view();
   const int first = part == ForcePart::Halo ? 1 : 0, last = part == ForcePart::Interior ? 1 : 2;
+  if (m_fused) {
+    fusedForces(FusedForces{v, s, q, m_pairs.schedule()}, m_pairs.positionBegin(first),
+                m_pairs.positionBegin(last));
+    return;
+  }
   const int b0 = m_pairs.bondBegin(first), b1 = m_pairs.bondBegin(last);
   const int c0 = m_pairs.contactBegin(first), c1 = m_pairs.contactBegin(last);
   forEachHost(b1 - b0, OffsetBy<BondPairPass>{b0, BondPairPass{v, s, q}});
@@ -41,6 +55,32 @@ void ParticleSystem::computeForces(const StepParams& s, ForcePart part) {
   }
   const std::vector<int32_t>& list = m_part_list[forcePartIndex(part)];
   forEachHost(static_cast<int>(list.size()), GatherForces{v, s, q, list.data()});
+}
+
+void ParticleSystem::fusedForces(const FusedForces& body, int first, int last) {
+  // Chunks of positions, one a thread (kernels/pair_forces.hpp: why each
+  // particle is gathered once, for any count), run last to first.
+  const int n = last - first;
+  int chunks = m_fused_chunks;
+  if (chunks <= 0) {
+    chunks = 1;
+#ifdef _OPENMP
+    if (n > kHostParallelMin) chunks = omp_get_max_threads();
+#endif
+  }
+  auto begin = [&](int c) {
+    return first + static_cast<int>(static_cast<int64_t>(n) * c / chunks);
+  };
+#pragma omp parallel for schedule(static) if (n > kHostParallelMin)
+  for (int c = 0; c < chunks; ++c) {
+    const int r = chunks - 1 - c;
+    body.sweep(begin(r), begin(r + 1), r == 0 ? first : begin(r));
+  }
+#pragma omp parallel for schedule(static) if (n > kHostParallelMin)
+  for (int c = 0; c < chunks; ++c) {
+    const int r = chunks - 1 - c;
+    body.deferred(begin(r), begin(r + 1), r == 0 ? first : begin(r));
+  }
 }
 
 std::vector<int32_t> ParticleSystem::forcePartList(ForcePart part) {

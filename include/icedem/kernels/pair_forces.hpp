@@ -29,6 +29,50 @@
 ///   one-sided: only the owned, listing end gets its result (the other rank,
 ///   or nobody, evaluates the other end), as before.
 /// The pair lists are built with the neighbour lists (PairLists).
+///
+/// The fused sweep (FusedForces, ICEDEM_CPU_FUSED=1, the default): the same
+/// passes and gather, interleaved. The owned particles in (part, index)
+/// order are the evaluator positions; at position k the sweep evaluates the
+/// bond and contact pairs particle order[k] lists, then gathers order[k].
+/// The two-pass path writes every record of the rank before any is read
+/// back; the sweep reads a record back within a few hundred positions of
+/// writing it (a lattice neighbour's index), while it is in the cache.
+/// Why a particle can be gathered right after its own pairs, with the same
+/// bits as after all pairs:
+/// - What its gather reads: the records, status and causes of its bond
+///   slots, written by the bond pairs it is e0 of (slot s0) or two-sided e1
+///   of (s1); the contact records its neighbour slots point to (nbr_end:
+///   the pairs it is e0 or two-sided e1 of). A two-sided pair is listed by
+///   its end of lower position (PairLists::build), a one-sided one by the
+///   particle itself: all are evaluated at its position or before. (So the
+///   last position among its pairs, "hi", is always its own: buckets of
+///   particles by hi would be one particle each.)
+/// - What its gather writes: its force, torque, counts, contact force, pile
+///   outputs and pile history (no pair pass reads them), its contact slots
+///   and its slots' causes (read and written only by the pairs above,
+///   already evaluated). A later pair that has it as a one-sided e1 (the
+///   partner lists it, it does not list the partner back) reads only its
+///   gid, position, velocity and spin, which no gather writes.
+/// - Bond and contact passes share nothing (bond slots against contact
+///   slots and records), so interleaving them changes no input; contact
+///   records are handed out in another order, which is storage only.
+/// Each particle's sum is thus the same terms added in the same order.
+/// Threads (forEachHost's rule: more than kHostParallelMin positions): the
+/// positions [first, last) of a call are cut into contiguous chunks
+/// [a, b), one a thread. Phase 1: each chunk sweeps its positions and
+/// gathers order[k] unless lo[k] < a (lo: the lowest position among the
+/// pairs its gather reads; positions before `first` count as done, as the
+/// Halo call follows the Interior call), which means a pair it reads is
+/// another chunk's; a barrier; phase 2: each chunk gathers those deferred.
+/// Each particle has one position, in one chunk, where it is gathered in
+/// exactly one of the two phases, for any number of chunks. No race: a
+/// particle gathered in phase 1 has every pair that reads or writes what
+/// its gather touches in [lo[k], k], inside its own chunk, evaluated before
+/// by the same thread; concurrent pairs write disjoint slots and records
+/// (the record counter is atomic), as in the two-pass path. Chunks run one
+/// after another (too few positions for threads, or a test's count) go last
+/// to first, so that a particle gathered before an earlier chunk's pair
+/// would show in the tests as a wrong sum rather than pass by luck.
 #include <cstdint>
 
 #include "icedem/core/hd.hpp"
@@ -77,6 +121,17 @@ struct PairView {
   int32_t* contact_rec = nullptr;    ///< per contact pair: 2 x record + diverged, -1 apart
   ContactRecord* records = nullptr;  ///< 2 per contact pair at most
   int32_t* record_count = nullptr;   ///< records handed out this step
+};
+
+/// The fused sweep's schedule (PairLists::build), per evaluator position k:
+/// particle order[k] lists bond pairs [bond_at[k], bond_at[k + 1]) and
+/// contact pairs [contact_at[k], contact_at[k + 1]); lo[k] <= k is the
+/// lowest position among the pairs its gather reads.
+struct FusedSchedule {
+  const int32_t* order = nullptr;
+  const int32_t* bond_at = nullptr;
+  const int32_t* contact_at = nullptr;
+  const int32_t* lo = nullptr;
 };
 
 /// A pair-pass body run over pairs [offset, offset + n) of a list.
@@ -295,6 +350,35 @@ struct GatherForces {
     p.missing[i] = missing;
     p.overflow[i] = overflow;
     p.contact_force[i] = fn_sum;
+  }
+};
+
+/// The fused sweep over evaluator positions (the header's argument): one
+/// chunk's two phases.
+struct FusedForces {
+  ParticleView p;
+  StepParams s;
+  PairView q;
+  FusedSchedule f;
+  /// Phase 1 over positions [a, b): each position's pairs, then its gather
+  /// unless it reads a pair evaluated below `done` (positions below `done`
+  /// are this chunk's or a finished call's; `done` is a, or the call's first
+  /// position for the first chunk).
+  void sweep(int a, int b, int done) const {
+    const BondPairPass bonds{p, s, q};
+    const ContactPairPass contacts{p, s, q};
+    const GatherForces gather{p, s, q, f.order};
+    for (int k = a; k < b; ++k) {
+      for (int m = f.bond_at[k], e = f.bond_at[k + 1]; m < e; ++m) bonds(m);
+      for (int m = f.contact_at[k], e = f.contact_at[k + 1]; m < e; ++m) contacts(m);
+      if (f.lo[k] >= done) gather(k);
+    }
+  }
+  /// Phase 2 over [a, b), after every chunk's phase 1: the deferred gathers.
+  void deferred(int a, int b, int done) const {
+    const GatherForces gather{p, s, q, f.order};
+    for (int k = a; k < b; ++k)
+      if (f.lo[k] < done) gather(k);
   }
 };
 

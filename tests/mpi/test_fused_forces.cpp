@@ -1,0 +1,93 @@
+// The CPU's fused sweep (kernels/pair_forces.hpp FusedForces: each
+// evaluator's pairs, then its gather) against the two passes (every pair,
+// then every gather) on a sheet that cracks against the pile: every array of
+// every rank's store (forces, torques, bond states and statuses, contact
+// slots, counts, the pile's outputs) the same bytes after every step, with
+// the sweep cut into 1, 2, 3 and 7 chunks in turn (the chunks of the
+// threaded sweep, run one after another, last first). On 2 and 3 ranks the
+// forces come in an Interior and a Halo part, both swept. A particle
+// gathered before one of its pairs is evaluated sums a stale record, or
+// files a contact history its pair then reads: a differing byte here.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "icedem/comm/communicator.hpp"
+#include "icedem/config.hpp"
+#include "icedem/simulation.hpp"
+
+using namespace icedem;
+
+namespace {
+
+template <class T>
+bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+/// The first array (particle_fields.hpp's one list) whose bytes differ, or "".
+std::string firstDifference(const ParticleStore& a, const ParticleStore& b) {
+#define ICEDEM_ARRAY(name, T, empty, slots, rows) \
+  if (!sameBytes(a.name, b.name)) return #name;
+  ICEDEM_ALL_ARRAYS
+#undef ICEDEM_ARRAY
+  return "";
+}
+
+int64_t occupiedContactSlots(const ParticleStore& h) {
+  int64_t n = 0;
+  for (int64_t g : h.contact_partner) n += g >= 0;
+  return n;
+}
+
+}  // namespace
+
+TEST(FusedForces, SameBitsAsTwoPassesOnACrackingSheet) {
+  const Communicator comm = Communicator::world();
+  // The tiny case to 0.02 s: it meets the pile at ~0.015 s and its bonds
+  // fail from then on (tests/cases/tiny.toml), so the comparison covers
+  // breaking bonds, contact histories and the pile.
+  Config c = loadConfig(ICEDEM_SOURCE_DIR "/tests/cases/tiny.toml");
+  c.time.end_time = 0.02;
+  RunOptions ro;
+  ro.write_history = false;
+  ro.progress = false;
+  Simulation fused(c, comm, ro), two_pass(c, comm, ro);
+  fused.setup();
+  two_pass.setup();
+  two_pass.particles().setFusedForces(false);
+  const int chunk_counts[4] = {1, 2, 3, 7};
+  int64_t mismatches = 0, first_bad_step = -1, loaded_steps = 0, contact_steps = 0;
+  std::string first_bad_field;
+  while (two_pass.stepIndex() < two_pass.model().steps) {
+    fused.particles().setFusedForces(true, chunk_counts[fused.stepIndex() % 4]);
+    fused.step();
+    two_pass.step();
+    // Every rank runs every step (the steps are collective): no early exit.
+    const std::string diff = firstDifference(fused.particles().host(), two_pass.particles().host());
+    if (!diff.empty() && mismatches++ == 0) {
+      first_bad_step = fused.stepIndex();
+      first_bad_field = diff;
+    }
+    loaded_steps += two_pass.pile().load().fx != 0.0;
+    contact_steps += comm.sumAll(occupiedContactSlots(two_pass.particles().host())) > 0;
+  }
+  fused.collectCounts();
+  two_pass.collectCounts();
+  EXPECT_EQ(mismatches, 0) << "rank " << comm.rank() << ": first at step " << first_bad_step << ", "
+                           << first_bad_field;
+  // Not vacuous: bonds broke, the pile was loaded, elements touched.
+  EXPECT_GT(two_pass.failuresTotal(), 0);
+  EXPECT_EQ(fused.failuresTotal(), two_pass.failuresTotal());
+  EXPECT_GT(loaded_steps, 100);
+  EXPECT_GT(contact_steps, 100);
+  if (comm.isRoot())
+    std::printf(
+        "[ info     ] %lld steps on %d rank(s): %lld failures, %lld steps loading the pile\n",
+        static_cast<long long>(two_pass.stepIndex()), comm.size(),
+        static_cast<long long>(two_pass.failuresTotal()), static_cast<long long>(loaded_steps));
+}
