@@ -1,17 +1,19 @@
-// The CPU's fused sweep (kernels/pair_forces.hpp FusedForces: each
-// evaluator's pairs, then its gather) against the two passes (every pair,
+// The CPU's fused sweep (kernels/pair_forces.hpp FusedForces: blocks of
+// evaluators' pairs, then their gathers) against the two passes (every pair,
 // then every gather) on a sheet that cracks against the pile: every array of
 // every rank's store (forces, torques, bond states and statuses, contact
 // slots, counts, the pile's outputs) the same bytes after every step, with
 // the sweep cut into 1, 2, 3 and 7 chunks in turn (the chunks of the
-// threaded sweep, run one after another, last first). On 2 and 3 ranks the
+// threaded sweep, run one after another, last first; 128-position blocks). On 2 and 3 ranks the
 // forces come in an Interior and a Halo part, both swept. A particle
 // gathered before one of its pairs is evaluated sums a stale record, or
-// files a contact history its pair then reads: a differing byte here.
+// files a contact history its pair then reads: a differing byte here. And
+// ICEDEM_CPU_FUSED, which picks the path, validated.
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -90,4 +92,25 @@ TEST(FusedForces, SameBitsAsTwoPassesOnACrackingSheet) {
         "[ info     ] %lld steps on %d rank(s): %lld failures, %lld steps loading the pile\n",
         static_cast<long long>(two_pass.stepIndex()), comm.size(),
         static_cast<long long>(two_pass.failuresTotal()), static_cast<long long>(loaded_steps));
+}
+
+TEST(FusedForces, ABadFusedValueIsAnErrorNamingIt) {
+  // ICEDEM_CPU_FUSED chooses between two paths of the same bits; a value
+  // other than 0 or 1 must not silently pick one.
+  const Communicator comm = Communicator::world();
+  const Config c = loadConfig(ICEDEM_SOURCE_DIR "/tests/cases/tiny.toml");
+  RunOptions ro;
+  ro.write_history = false;
+  ro.progress = false;
+  ASSERT_EQ(setenv("ICEDEM_CPU_FUSED", "on", 1), 0);
+  try {
+    Simulation sim(c, comm, ro);
+    ADD_FAILURE() << "ICEDEM_CPU_FUSED=on was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("ICEDEM_CPU_FUSED"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0 or 1"), std::string::npos) << e.what();
+  }
+  ASSERT_EQ(setenv("ICEDEM_CPU_FUSED", "0", 1), 0);
+  EXPECT_NO_THROW(Simulation(c, comm, ro));
+  unsetenv("ICEDEM_CPU_FUSED");
 }

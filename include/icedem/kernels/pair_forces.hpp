@@ -31,14 +31,15 @@
 /// The pair lists are built with the neighbour lists (PairLists).
 ///
 /// The fused sweep (FusedForces, ICEDEM_CPU_FUSED=1, the default): the same
-/// passes and gather, interleaved. The owned particles in (part, index)
-/// order are the evaluator positions; at position k the sweep evaluates the
-/// bond and contact pairs particle order[k] lists, then gathers order[k].
+/// passes and gather, interleaved over blocks of particles. The owned
+/// particles in (part, index) order are the evaluator positions; for each
+/// block of positions the sweep evaluates the bond pairs, then the contact
+/// pairs the block's particles list, then gathers the block's particles.
 /// The two-pass path writes every record of the rank before any is read
-/// back; the sweep reads a record back within a few hundred positions of
-/// writing it (a lattice neighbour's index), while it is in the cache.
-/// Why a particle can be gathered right after its own pairs, with the same
-/// bits as after all pairs:
+/// back; the sweep reads a record back within a block and a few hundred
+/// positions (a lattice neighbour's index) of writing it, from the cache.
+/// Why a particle can be gathered once the pairs of its own position are
+/// evaluated, with the same bits as after all pairs:
 /// - What its gather reads: the records, status and causes of its bond
 ///   slots, written by the bond pairs it is e0 of (slot s0) or two-sided e1
 ///   of (s1); the contact records its neighbour slots point to (nbr_end:
@@ -59,20 +60,18 @@
 /// Each particle's sum is thus the same terms added in the same order.
 /// Threads (forEachHost's rule: more than kHostParallelMin positions): the
 /// positions [first, last) of a call are cut into contiguous chunks
-/// [a, b), one a thread. Phase 1: each chunk sweeps its positions and
-/// gathers order[k] unless lo[k] < a (lo: the lowest position among the
-/// pairs its gather reads; positions before `first` count as done, as the
-/// Halo call follows the Interior call), which means a pair it reads is
-/// another chunk's; a barrier; phase 2: each chunk gathers those deferred.
-/// Each particle has one position, in one chunk, where it is gathered in
-/// exactly one of the two phases, for any number of chunks. No race: a
-/// particle gathered in phase 1 has every pair that reads or writes what
-/// its gather touches in [lo[k], k], inside its own chunk, evaluated before
-/// by the same thread; concurrent pairs write disjoint slots and records
-/// (the record counter is atomic), as in the two-pass path. Chunks run one
-/// after another (too few positions for threads, or a test's count) go last
-/// to first, so that a particle gathered before an earlier chunk's pair
-/// would show in the tests as a wrong sum rather than pass by luck.
+/// [a, b), one a thread. Phase 1: each chunk sweeps its positions block by
+/// block and gathers order[k] after its block's pairs unless lo[k] < a (lo: the lowest position
+/// among the pairs its gather reads; positions before `first` count as done, as the Halo call
+/// follows the Interior call), which means a pair it reads is another chunk's; a barrier; phase 2:
+/// each chunk gathers those deferred. Each particle has one position, in one chunk, where it is
+/// gathered in exactly one of the two phases, for any number of chunks. No race: a particle
+/// gathered in phase 1 has every pair that reads or writes what its gather touches in [lo[k], k],
+/// inside its own chunk, evaluated before by the same thread; concurrent pairs write disjoint slots
+/// and records (the record counter is atomic), as in the two-pass path. Chunks run one after
+/// another (too few positions for threads, or a test's count) go last to first, so that a particle
+/// gathered before an earlier chunk's pair would show in the tests as a wrong sum rather than pass
+/// by luck.
 #include <cstdint>
 
 #include "icedem/core/hd.hpp"
@@ -360,18 +359,26 @@ struct FusedForces {
   StepParams s;
   PairView q;
   FusedSchedule f;
-  /// Phase 1 over positions [a, b): each position's pairs, then its gather
-  /// unless it reads a pair evaluated below `done` (positions below `done`
-  /// are this chunk's or a finished call's; `done` is a, or the call's first
-  /// position for the first chunk).
+  /// Positions a block: its pairs, then its gathers. 128 positions hold
+  /// ~0.3 MB of bond records and states, a core's L2 (AMD EPYC: 512 KB);
+  /// measured (docs/benchmarks.md) 32 to 256 gave the same, 2048 lost the
+  /// gain, and 1 (each particle's pairs then its gather) was 8-15 % slower
+  /// than two passes: three short loops a particle.
+  static constexpr int block = 128;
+  /// Phase 1 over positions [a, b), block by block: the block's pairs, then
+  /// the gathers of its positions, except those that read a pair below
+  /// `done`, another chunk's (`done` is a; the first chunk passes the call's
+  /// first position: the pairs before it are an earlier call's, evaluated).
   void sweep(int a, int b, int done) const {
     const BondPairPass bonds{p, s, q};
     const ContactPairPass contacts{p, s, q};
     const GatherForces gather{p, s, q, f.order};
-    for (int k = a; k < b; ++k) {
-      for (int m = f.bond_at[k], e = f.bond_at[k + 1]; m < e; ++m) bonds(m);
-      for (int m = f.contact_at[k], e = f.contact_at[k + 1]; m < e; ++m) contacts(m);
-      if (f.lo[k] >= done) gather(k);
+    for (int k0 = a; k0 < b; k0 += block) {
+      const int k1 = k0 + block < b ? k0 + block : b;
+      for (int m = f.bond_at[k0], e = f.bond_at[k1]; m < e; ++m) bonds(m);
+      for (int m = f.contact_at[k0], e = f.contact_at[k1]; m < e; ++m) contacts(m);
+      for (int k = k0; k < k1; ++k)
+        if (f.lo[k] >= done) gather(k);
     }
   }
   /// Phase 2 over [a, b), after every chunk's phase 1: the deferred gathers.
