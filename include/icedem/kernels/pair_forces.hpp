@@ -61,17 +61,20 @@
 /// Threads (forEachHost's rule: more than kHostParallelMin positions): the
 /// positions [first, last) of a call are cut into contiguous chunks
 /// [a, b), one a thread. Phase 1: each chunk sweeps its positions block by
-/// block and gathers order[k] after its block's pairs unless lo[k] < a (lo: the lowest position
-/// among the pairs its gather reads; positions before `first` count as done, as the Halo call
-/// follows the Interior call), which means a pair it reads is another chunk's; a barrier; phase 2:
-/// each chunk gathers those deferred. Each particle has one position, in one chunk, where it is
-/// gathered in exactly one of the two phases, for any number of chunks. No race: a particle
-/// gathered in phase 1 has every pair that reads or writes what its gather touches in [lo[k], k],
-/// inside its own chunk, evaluated before by the same thread; concurrent pairs write disjoint slots
-/// and records (the record counter is atomic), as in the two-pass path. Chunks run one after
-/// another (too few positions for threads, or a test's count) go last to first, so that a particle
-/// gathered before an earlier chunk's pair would show in the tests as a wrong sum rather than pass
-/// by luck.
+/// block and gathers order[k] after its block's pairs unless lo[k] < a
+/// (lo: the lowest position among the pairs its gather reads), which means
+/// a pair it reads is another chunk's (for the first chunk, positions
+/// before `first` count as done: the Halo call follows the Interior call);
+/// a barrier; phase 2: each chunk gathers those it deferred. Each particle
+/// has one position, in one chunk, where it is gathered in exactly one of
+/// the two phases, for any number of chunks. No race: a particle gathered
+/// in phase 1 has every pair that reads or writes what its gather touches
+/// in [lo[k], k], inside its own chunk, evaluated before by the same
+/// thread; concurrent pairs write disjoint slots and records (the record
+/// counter is atomic), as in the two-pass path. Chunks run one after
+/// another (too few positions for threads, or a test's count) go last to
+/// first, so that a particle gathered before an earlier chunk's pair would
+/// show in the tests as a wrong sum rather than pass by luck.
 #include <cstdint>
 
 #include "icedem/core/hd.hpp"
@@ -361,9 +364,9 @@ struct FusedForces {
   FusedSchedule f;
   /// Positions a block: its pairs, then its gathers. 128 positions hold
   /// ~0.3 MB of bond records and states, a core's L2 (AMD EPYC: 512 KB);
-  /// measured (docs/benchmarks.md) 32 to 256 gave the same, 2048 lost the
-  /// gain, and 1 (each particle's pairs then its gather) was 8-15 % slower
-  /// than two passes: three short loops a particle.
+  /// measured (docs/benchmarks.md) 32 to 512 gave the same, 2048 lost most
+  /// of the gain, and 1 (each particle's pairs, then its gather) was 8-16 %
+  /// slower than the two passes: three short loops a particle.
   static constexpr int block = 128;
   /// Phase 1 over positions [a, b), block by block: the block's pairs, then
   /// the gathers of its positions, except those that read a pair below
