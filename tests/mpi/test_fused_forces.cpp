@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "environment_flag_check.hpp"
 #include "icedem/comm/communicator.hpp"
 #include "icedem/config.hpp"
 #include "icedem/simulation.hpp"
@@ -95,22 +96,6 @@ TEST(FusedForces, SameBitsAsTwoPassesOnACrackingSheet) {
 }
 
 TEST(FusedForces, ABadFusedValueIsAnErrorNamingIt) {
-  // ICEDEM_CPU_FUSED chooses between two paths of the same bits; a value
-  // other than 0 or 1 must not silently pick one.
-  const Communicator comm = Communicator::world();
-  const Config c = loadConfig(ICEDEM_SOURCE_DIR "/tests/cases/tiny.toml");
-  RunOptions ro;
-  ro.write_history = false;
-  ro.progress = false;
-  ASSERT_EQ(setenv("ICEDEM_CPU_FUSED", "on", 1), 0);
-  try {
-    Simulation sim(c, comm, ro);
-    ADD_FAILURE() << "ICEDEM_CPU_FUSED=on was accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("ICEDEM_CPU_FUSED"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("0 or 1"), std::string::npos) << e.what();
-  }
-  ASSERT_EQ(setenv("ICEDEM_CPU_FUSED", "0", 1), 0);
-  EXPECT_NO_THROW(Simulation(c, comm, ro));
-  unsetenv("ICEDEM_CPU_FUSED");
+  // ICEDEM_CPU_FUSED chooses between two paths of the same bits.
+  expectBadSwitchValueIsAnError("ICEDEM_CPU_FUSED", "on");
 }

@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "environment_flag_check.hpp"
 #include "icedem/comm/communicator.hpp"
 #include "icedem/config.hpp"
 #include "icedem/kernels/pack.hpp"
@@ -246,24 +247,8 @@ TEST(SlabExchange, TooManyRanksIsAnErrorBeforeAnyWork) {
 }
 
 TEST(SlabExchange, ABadGhostOverlapValueIsAnErrorNamingIt) {
-  // ICEDEM_GHOST_OVERLAP chooses between two paths of the same bits
-  // (docs/gpu.md); a value other than 0 or 1 must not silently pick one.
-  const Communicator comm = Communicator::world();
-  const Config c = loadConfig(ICEDEM_SOURCE_DIR "/tests/cases/tiny.toml");
-  RunOptions ro;
-  ro.write_history = false;
-  ro.progress = false;
-  ASSERT_EQ(setenv("ICEDEM_GHOST_OVERLAP", "yes", 1), 0);
-  try {
-    Simulation sim(c, comm, ro);
-    ADD_FAILURE() << "ICEDEM_GHOST_OVERLAP=yes was accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("ICEDEM_GHOST_OVERLAP"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("0 or 1"), std::string::npos) << e.what();
-  }
-  ASSERT_EQ(setenv("ICEDEM_GHOST_OVERLAP", "0", 1), 0);
-  EXPECT_NO_THROW(Simulation(c, comm, ro));
-  unsetenv("ICEDEM_GHOST_OVERLAP");
+  // ICEDEM_GHOST_OVERLAP chooses between two paths of the same bits (docs/gpu.md).
+  expectBadSwitchValueIsAnError("ICEDEM_GHOST_OVERLAP", "yes");
 }
 
 TEST(SlabExchange, RebalanceCutsAtEqualCost) {
