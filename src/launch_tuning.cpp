@@ -120,6 +120,9 @@ const char* envValue(const Environment& env, const char* name) {
   return v && *v ? v : nullptr;  // VAR= (empty) counts as unset
 }
 
+/// The process environment as an Environment.
+const char* processEnvironment(const char* name) { return std::getenv(name); }
+
 int integer(const Environment& env, const char* name, int lo, int hi, const std::string& what,
             bool (*ok)(int) = nullptr) {
   const std::string s = envValue(env, name);
@@ -208,13 +211,10 @@ bool environmentFlag(const Environment& env, const char* name, bool fallback,
 }
 
 bool environmentFlag(const char* name, bool fallback, const std::string& what) {
-  return environmentFlag([](const char* n) -> const char* { return std::getenv(n); }, name,
-                         fallback, what);
+  return environmentFlag(processEnvironment, name, fallback, what);
 }
 
-Knobs readKnobs() {
-  return readKnobs([](const char* n) -> const char* { return std::getenv(n); });
-}
+Knobs readKnobs() { return readKnobs(processEnvironment); }
 
 std::string cachePath(const Environment& env) {
   if (const char* p = envValue(env, "ICEDEM_GPU_TUNE_CACHE"))

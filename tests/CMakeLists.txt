@@ -8,7 +8,7 @@ target_link_libraries(unit_tests PRIVATE icedem_core GTest::gtest GTest::gtest_m
 target_compile_options(unit_tests PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS})
 # Tests read the shipped inputs and docs: ICEDEM_SOURCE_DIR "/inputs/...".
 target_compile_definitions(unit_tests PRIVATE ICEDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_support.hpp
+target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_support.hpp, store_compare.hpp
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Analysis tools (Python, Debian's numpy/scipy/matplotlib/h5py). ICEDEM_BINARY:
@@ -30,6 +30,7 @@ add_executable(mpi_tests mpi/mpi_main.cpp mpi/test_slab_exchange.cpp mpi/test_sh
                          mpi/test_energy_conservation.cpp mpi/test_rebuild_schedule.cpp
                          mpi/test_fused_forces.cpp)
 target_link_libraries(mpi_tests PRIVATE icedem_core GTest::gtest)
+target_include_directories(mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # store_compare.hpp
 target_compile_options(mpi_tests PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS})
 target_compile_definitions(mpi_tests PRIVATE ICEDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 foreach(np 1 2 3)
@@ -189,6 +190,7 @@ set_tests_properties(faults_signals PROPERTIES PROCESSORS 2)
 if(ICEDEM_CUDA)
   add_executable(gpu_tests mpi/mpi_main.cpp gpu/test_gpu_backend.cpp)
   target_link_libraries(gpu_tests PRIVATE icedem_core GTest::gtest)
+  target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # store_compare.hpp
   target_compile_options(gpu_tests PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS})
   target_compile_definitions(gpu_tests PRIVATE ICEDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(gpu_tests TEST_PREFIX gpu. PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60
@@ -218,6 +220,7 @@ if(ICEDEM_CUDA)
                  gpu/fake_cuda/fake_physics_exact.cpp gpu/fake_cuda/fake_physics_fma.cpp
                  mpi/mpi_main.cpp gpu/test_gpu_backend.cpp)
   target_include_directories(gpu_tests_emulated BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gpu/fake_cuda)
+  target_include_directories(gpu_tests_emulated PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # store_compare.hpp
   target_link_libraries(gpu_tests_emulated PRIVATE icedem_core GTest::gtest)
   target_compile_options(gpu_tests_emulated PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS})
   target_compile_definitions(gpu_tests_emulated PRIVATE ICEDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

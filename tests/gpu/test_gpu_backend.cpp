@@ -38,6 +38,7 @@
 #include "icedem/physics/bond_state.hpp"
 #include "icedem/simulation.hpp"
 #include "particle_system_gpu.hpp"
+#include "store_compare.hpp"
 
 using namespace icedem;
 
@@ -203,18 +204,7 @@ TEST(GpuBackend, WholeStateRoundTripIsExact) {
   std::fill(h.us_x.begin(), h.us_x.end(), -7.0);
   std::fill(h.contact_partner.begin(), h.contact_partner.end(), -7);
   g.syncToHost();
-  int mismatched = 0;
-#define ICEDEM_SAME(name)                                                                       \
-  if (before.name.size() != h.name.size() ||                                                    \
-      std::memcmp(before.name.data(), h.name.data(), h.name.size() * sizeof(h.name[0])) != 0) { \
-    ++mismatched;                                                                               \
-    ADD_FAILURE() << #name " differs after a device round trip";                                \
-  }
-#define ICEDEM_ARRAY(name, T, empty, slots, rows) ICEDEM_SAME(name)
-  ICEDEM_ALL_ARRAYS
-#undef ICEDEM_ARRAY
-#undef ICEDEM_SAME
-  EXPECT_EQ(mismatched, 0);
+  EXPECT_EQ(differingArrays(before, h), "") << "differ after a device round trip";
   if (isRoot())
     std::printf("[ gpu      ] %s on %s: tiny round trip %.3g MB each way\n", g.arithmetic(),
                 g.deviceName(), g.lastSyncBytes() / 1e6);
@@ -280,19 +270,6 @@ TinyRun runTiny(int steps, int retune_at, std::vector<std::pair<std::string, con
   g.syncToHost();
   r.state = g.host();
   return r;
-}
-
-/// The arrays of `a` that differ from `b` bit for bit ("" when none).
-std::string differingArrays(const ParticleStore& a, const ParticleStore& b) {
-  std::string out;
-  // (The macro's parameter names must not be words of its body.)
-#define ICEDEM_ARRAY(name, T_, empty_, slots_, rows_)                                    \
-  if (a.name.size() != b.name.size() ||                                                  \
-      std::memcmp(a.name.data(), b.name.data(), a.name.size() * sizeof(a.name[0])) != 0) \
-    out += std::string(out.size() ? ", " : "") + #name;
-  ICEDEM_ALL_ARRAYS
-#undef ICEDEM_ARRAY
-  return out;
 }
 
 }  // namespace

@@ -14,7 +14,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -22,24 +21,11 @@
 #include "icedem/comm/communicator.hpp"
 #include "icedem/config.hpp"
 #include "icedem/simulation.hpp"
+#include "store_compare.hpp"
 
 using namespace icedem;
 
 namespace {
-
-template <class T>
-bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
-/// The first array (particle_fields.hpp's one list) whose bytes differ, or "".
-std::string firstDifference(const ParticleStore& a, const ParticleStore& b) {
-#define ICEDEM_ARRAY(name, T, empty, slots, rows) \
-  if (!sameBytes(a.name, b.name)) return #name;
-  ICEDEM_ALL_ARRAYS
-#undef ICEDEM_ARRAY
-  return "";
-}
 
 int64_t occupiedContactSlots(const ParticleStore& h) {
   int64_t n = 0;
@@ -71,7 +57,7 @@ TEST(FusedForces, SameBitsAsTwoPassesOnACrackingSheet) {
     fused.step();
     two_pass.step();
     // Every rank runs every step (the steps are collective): no early exit.
-    const std::string diff = firstDifference(fused.particles().host(), two_pass.particles().host());
+    const std::string diff = differingArrays(fused.particles().host(), two_pass.particles().host());
     if (!diff.empty() && mismatches++ == 0) {
       first_bad_step = fused.stepIndex();
       first_bad_field = diff;

@@ -31,6 +31,7 @@
 #include "icedem/model_parameters.hpp"
 #include "icedem/particle_system.hpp"
 #include "icedem/physics/bond_state.hpp"
+#include "store_compare.hpp"
 
 namespace icedem {
 namespace {
@@ -608,22 +609,6 @@ class PerParticleSystem : public ParticleSystem {
   }
 };
 
-template <class T>
-bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
-/// Every array of the two stores (state, per-step outputs, work arrays:
-/// the one list of particle_fields.hpp), as bytes.
-std::vector<std::string> differingFields(const ParticleStore& a, const ParticleStore& b) {
-  std::vector<std::string> out;
-#define ICEDEM_ARRAY(name, T, empty, slots, rows) \
-  if (!sameBytes(a.name, b.name)) out.push_back(#name);
-  ICEDEM_ALL_ARRAYS
-#undef ICEDEM_ARRAY
-  return out;
-}
-
 // A crowd of 17 around a centre (its 17th contact has no slot, so the two
 // ends of that pair keep different histories: the pair-once pass must
 // evaluate each end from its own), the centre bonded to six of them and
@@ -671,8 +656,8 @@ TEST(ForceSums, PairOnceEqualsComputeForcesOnEveryParticle) {
     for (int n = 0; n < 60; ++n) {
       step(once, s);
       step(each, s);
-      const std::vector<std::string> diff = differingFields(once.host(), each.host());
-      ASSERT_TRUE(diff.empty()) << model << " step " << n << ": " << diff.front() << " differs";
+      const std::string diff = differingArrays(once.host(), each.host());
+      ASSERT_TRUE(diff.empty()) << model << " step " << n << ": " << diff << " differ";
       failures += once.counts().failures;
       overflow += once.counts().overflow;
       double hist = 0.0;
