@@ -197,10 +197,20 @@ std::vector<std::string> inputWarnings(const Config& c, const ModelParameters& m
        << " m: the sheet's x- boundary rows reach the pile before the end of the run";
     out.push_back(os.str());
   }
-  if (c.ice.thickness < c.ice.diameter)
-    out.push_back("warning: ice.thickness = " + num(c.ice.thickness) +
-                  " m is thinner than one element (D = " + num(c.ice.diameter) +
-                  " m): the sheet is one layer, " + num(c.ice.diameter) + " m thick");
+  // A one-layer sheet has all its bonds in the sheet's plane: pressed on the
+  // pile it bears the compression along them and breaks few (no inclined
+  // bonds to shear, no layers to spall). Measured (docs/validation.md, "One
+  // layer does not crush"): peaks of 10-12 MN against 0.5-1.5 MN with three
+  // layers, the same sheet and pile.
+  if (m.layers == 1)
+    out.push_back("warning: the sheet is one layer (ice.thickness = " + num(c.ice.thickness) +
+                  " m, ice.element_diameter = " + num(c.ice.diameter) +
+                  " m): its bonds all lie in the sheet's plane and bear the pile's compression "
+                  "without crushing, at several times the load of two or more layers "
+                  "(docs/validation.md, \"One layer does not crush\"); for crushing give "
+                  "ice.element_diameter <= " +
+                  sig(0.5 * c.ice.thickness / std::sqrt(2.0 / 3.0), 3) +
+                  " m (two layers) or ice.layers >= 2");
   if (c.pile.y >= 0.0) {
     const double w = interiorWidth(c), rp = 0.5 * c.pile.diameter;
     if (c.pile.y - rp < 0.0 || c.pile.y + rp > w)
@@ -208,7 +218,6 @@ std::vector<std::string> inputWarnings(const Config& c, const ModelParameters& m
                     num(c.pile.diameter) + " m) stands partly beside the sheet (y = 0 to " +
                     sig(w, 4) + " m)");
   }
-  (void)m;
   return out;
 }
 

@@ -115,7 +115,23 @@ TEST(InputLimits, AbsurdValuesAreRefusedNamingTheirKey) {
   EXPECT_EQ(refusedKey(c), "ice.thickness");
   c.ice.thickness = 0.6 * ok.ice.diameter * 0.8165;  // one layer, with a warning
   EXPECT_EQ(refusedKey(c), "");
-  EXPECT_FALSE(inputWarnings(c, deriveModel(c)).empty());
+  {
+    // One layer, whatever its thickness, warns (it does not crush:
+    // docs/validation.md) and names the way out; two layers do not.
+    const auto oneLayer = [](const Config& k) {
+      std::vector<std::string> w;
+      for (const std::string& line : inputWarnings(k, deriveModel(k)))
+        if (line.find("one layer") != std::string::npos) w.push_back(line);
+      return w;
+    };
+    ASSERT_EQ(oneLayer(c).size(), 1u);
+    EXPECT_NE(oneLayer(c)[0].find("ice.layers >= 2"), std::string::npos) << oneLayer(c)[0];
+    c.ice.thickness = ok.ice.diameter;  // round(1 / sqrt(2/3)) = 1 layer, as thick as D
+    EXPECT_EQ(oneLayer(c).size(), 1u);
+    c.ice.layers = 2;
+    EXPECT_TRUE(oneLayer(c).empty());
+    EXPECT_TRUE(oneLayer(ok).empty());  // 0.18 m of 4.48 cm elements: 5 layers
+  }
   c = ok;
   c.pile.y = 0.4 + 0.5 * c.pile.diameter + 0.01;  // beside the sheet
   EXPECT_EQ(refusedKey(c), "pile.y");
