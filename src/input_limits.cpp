@@ -201,7 +201,8 @@ std::vector<std::string> inputWarnings(const Config& c, const ModelParameters& m
   // pile it bears the compression along them and breaks few (no inclined
   // bonds to shear, no layers to spall). Measured (docs/validation.md, "One
   // layer does not crush"): peaks of 10-12 MN against 0.5-1.5 MN with three
-  // layers, the same sheet and pile.
+  // layers, the same sheet and pile. Two layers: the element whose layer
+  // spacing is half the thickness.
   if (m.layers == 1)
     out.push_back("warning: the sheet is one layer (ice.thickness = " + num(c.ice.thickness) +
                   " m, ice.element_diameter = " + num(c.ice.diameter) +
@@ -209,7 +210,7 @@ std::vector<std::string> inputWarnings(const Config& c, const ModelParameters& m
                   "without crushing, at several times the load of two or more layers "
                   "(docs/validation.md, \"One layer does not crush\"); for crushing give "
                   "ice.element_diameter <= " +
-                  sig(0.5 * c.ice.thickness / std::sqrt(2.0 / 3.0), 3) +
+                  sig(c.ice.diameter * (0.5 * c.ice.thickness) / layerSpacing(c), 3) +
                   " m (two layers) or ice.layers >= 2");
   if (c.pile.y >= 0.0) {
     const double w = interiorWidth(c), rp = 0.5 * c.pile.diameter;
