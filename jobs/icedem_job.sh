@@ -91,10 +91,12 @@ icedem_step() {
 # where `sbatch "$0"` would lose the options; the job id stays, the log is
 # appended to (--open-mode=append) and SLURM_RESTART_COUNT counts the reruns.
 # The rerun may start only after AuthInfo's cred_expire (120 s by default).
+# The message goes first: a successful requeue ends this job at once, and
+# SLURM may kill this script before a line after it is written.
 icedem_end() {
   if [ "$STEP_CODE" = 3 ]; then
+    echo "job: icedem checkpointed and stopped (exit 3): job $SLURM_JOB_ID to be requeued"
     if scontrol requeue "$SLURM_JOB_ID"; then
-      echo "job: icedem checkpointed and stopped (exit 3): job $SLURM_JOB_ID requeued"
       exit 0
     fi
     echo "job: icedem checkpointed and stopped (exit 3) but the requeue failed: resubmit with sbatch [options] $(icedem_script)" >&2
