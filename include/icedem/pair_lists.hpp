@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "icedem/kernels/pair_forces.hpp"
+#include "icedem/kernels/pair_records.hpp"
 #include "icedem/particle_view.hpp"
 
 namespace icedem {

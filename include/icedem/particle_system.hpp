@@ -18,6 +18,8 @@
 
 namespace icedem {
 
+struct FusedForces;  // kernels/pair_forces.hpp: the CPU-only passes
+
 /// Per-step sums a rank reports (integers are exact in any order).
 struct StepCounts {
   int64_t failures = 0;          ///< bonds failed this step
@@ -84,6 +86,9 @@ class ParticleSystem {
     m_fused = fused;
     m_fused_chunks = chunks;
   }
+  /// The fused sweep's bonds two at a time in packed doubles (default, or
+  /// ICEDEM_CPU_PACKED=1) or one at a time (0). The same bits.
+  void setPackedBonds(bool packed) { m_packed = packed; }
   /// The owned particles of a part, ascending, on the host (tests, counts).
   virtual std::vector<int32_t> forcePartList(ForcePart part);
   virtual void kick(const StepParams& s);
@@ -201,6 +206,7 @@ class ParticleSystem {
   PairLists m_pairs;    ///< the CPU's once-per-pair force evaluation (kernels/pair_forces.hpp)
   bool m_fused = true;  ///< setFusedForces
   int m_fused_chunks = 0;
+  bool m_packed = true;               ///< setPackedBonds
   StepCounts m_tally;                 ///< tallyCounts since takeCounts
   PileState m_pile{};                 ///< the pile (pileState())
   std::vector<int32_t> m_touching;    ///< advancePile's list

@@ -10,6 +10,7 @@
 #include "icedem/kernels/integrate.hpp"
 #include "icedem/kernels/neighbors.hpp"
 #include "icedem/kernels/pack.hpp"
+#include "icedem/kernels/pair_forces.hpp"
 #include "icedem/kernels/pile_update.hpp"
 #include "icedem/launch_tuning.hpp"
 
@@ -24,7 +25,11 @@ ParticleSystem::ParticleSystem(int64_t global_count)
       m_local_of_gid(static_cast<size_t>(global_count), -1),
       m_fused(launch_tuning::environmentFlag(
           "ICEDEM_CPU_FUSED", true,
-          "1: the CPU's pairs and gathers in one sweep, 0: two passes; the same bits")) {}
+          "1: the CPU's pairs and gathers in one sweep, 0: two passes; the same bits")),
+      m_packed(launch_tuning::environmentFlag(
+          "ICEDEM_CPU_PACKED", true,
+          "1: the fused sweep's bonds two at a time in packed doubles, 0: one at a time; the "
+          "same bits")) {}
 
 void ParticleSystem::kickDrift(const StepParams& s, double speed_mid) {
   ParticleView v = m_host.view();
@@ -41,7 +46,7 @@ void ParticleSystem::computeForces(const StepParams& s, ForcePart part) {
   const PairView q = m_pairs.view();
   const int first = part == ForcePart::Halo ? 1 : 0, last = part == ForcePart::Interior ? 1 : 2;
   if (m_fused) {
-    fusedForces(FusedForces{v, s, q, m_pairs.schedule()}, m_pairs.positionBegin(first),
+    fusedForces(FusedForces{v, s, q, m_pairs.schedule(), m_packed}, m_pairs.positionBegin(first),
                 m_pairs.positionBegin(last));
     return;
   }

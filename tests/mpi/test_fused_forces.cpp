@@ -7,8 +7,13 @@
 // threaded sweep, run one after another, last first; 128-position blocks). On 2 and 3 ranks the
 // forces come in an Interior and a Halo part, both swept. A particle
 // gathered before one of its pairs is evaluated sums a stale record, or
-// files a contact history its pair then reads: a differing byte here. And
-// ICEDEM_CPU_FUSED, which picks the path, validated.
+// files a contact history its pair then reads: a differing byte here. The
+// fused sweep takes its bonds two at a time in packed doubles
+// (BondPairPass::two) in two steps of three and one at a time in the third,
+// so the packed law is compared with the scalar one of the two passes (a
+// lane mixed up, or a bond whose law is not the scalar one to the bit, is a
+// differing byte) at every chunk count. And ICEDEM_CPU_FUSED and
+// ICEDEM_CPU_PACKED, which pick the paths, validated.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -54,6 +59,7 @@ TEST(FusedForces, SameBitsAsTwoPassesOnACrackingSheet) {
   std::string first_bad_field;
   while (two_pass.stepIndex() < two_pass.model().steps) {
     fused.particles().setFusedForces(true, chunk_counts[fused.stepIndex() % 4]);
+    fused.particles().setPackedBonds(fused.stepIndex() % 3 != 2);
     fused.step();
     two_pass.step();
     // Every rank runs every step (the steps are collective): no early exit.
@@ -84,4 +90,9 @@ TEST(FusedForces, SameBitsAsTwoPassesOnACrackingSheet) {
 TEST(FusedForces, ABadFusedValueIsAnErrorNamingIt) {
   // ICEDEM_CPU_FUSED chooses between two paths of the same bits.
   expectBadSwitchValueIsAnError("ICEDEM_CPU_FUSED", "on");
+}
+
+TEST(FusedForces, ABadPackedValueIsAnErrorNamingIt) {
+  // ICEDEM_CPU_PACKED too (bonds two at a time or one at a time).
+  expectBadSwitchValueIsAnError("ICEDEM_CPU_PACKED", "yes");
 }

@@ -81,25 +81,36 @@ ICEDEM_HD ICEDEM_INLINE void storeBond(const ParticleView& p, int slot, const Bo
 
 /// Geometry and relative motion of a pair in canonical order: n from a to b,
 /// velocities of the material points at the contact point (radius r each).
-struct PairKinematics {
-  Vec3 n;
-  double dist;
-  Vec3 v_rel;     ///< b's contact point minus a's [m/s]
-  Vec3 w_rel;     ///< wb - wa [rad/s]
-  double spin_n;  ///< mean spin about n, n . (wa + wb) / 2 [rad/s]
+/// Over R = double, or two pairs at a time on the CPU (lanes::Double2).
+template <class R>
+struct PairKinematicsT {
+  Vec3T<R> n;
+  R dist;
+  Vec3T<R> v_rel;  ///< b's contact point minus a's [m/s]
+  Vec3T<R> w_rel;  ///< wb - wa [rad/s]
+  R spin_n;        ///< mean spin about n, n . (wa + wb) / 2 [rad/s]
 };
+using PairKinematics = PairKinematicsT<double>;
 
-ICEDEM_HD ICEDEM_INLINE PairKinematics pairKinematics(const ParticleView& p, int a, int b,
-                                                      double r) {
-  PairKinematics k;
-  const Vec3 d = positionOf(p, b) - positionOf(p, a);
+/// From the two bodies' positions x, velocities v and spins w.
+template <class R>
+ICEDEM_HD ICEDEM_INLINE PairKinematicsT<R> pairKinematicsOf(Vec3T<R> xa, Vec3T<R> xb, Vec3T<R> va,
+                                                            Vec3T<R> vb, Vec3T<R> wa, Vec3T<R> wb,
+                                                            double r) {
+  PairKinematicsT<R> k;
+  const Vec3T<R> d = xb - xa;
   k.dist = norm(d);
   k.n = (1.0 / k.dist) * d;
-  const Vec3 wa = spinOf(p, a), wb = spinOf(p, b);
-  k.v_rel = (velocityOf(p, b) + cross(wb, (-r) * k.n)) - (velocityOf(p, a) + cross(wa, r * k.n));
+  k.v_rel = (vb + cross(wb, (-r) * k.n)) - (va + cross(wa, r * k.n));
   k.w_rel = wb - wa;
   k.spin_n = 0.5 * dot(wa + wb, k.n);
   return k;
+}
+
+ICEDEM_HD ICEDEM_INLINE PairKinematics pairKinematics(const ParticleView& p, int a, int b,
+                                                      double r) {
+  return pairKinematicsOf(positionOf(p, a), positionOf(p, b), velocityOf(p, a), velocityOf(p, b),
+                          spinOf(p, a), spinOf(p, b), r);
 }
 
 ICEDEM_HD ICEDEM_INLINE void storeForceAndTorque(const ParticleView& p, int i, const Vec3& f,
@@ -110,6 +121,16 @@ ICEDEM_HD ICEDEM_INLINE void storeForceAndTorque(const ParticleView& p, int i, c
   p.tx[i] = t.x;
   p.ty[i] = t.y;
   p.tz[i] = t.z;
+}
+
+/// The run's failure law on a bond's undamaged stresses and openings
+/// (physics.md §5): updates the damage record of `st` (hybrid) and returns
+/// the failure, kFailNone while the bond holds.
+ICEDEM_HD ICEDEM_INLINE int bondFailure(const StepParams& s, BondState& st, double sigma,
+                                        double tau, double sigma_c, double open_n, double open_s) {
+  return s.failure == FailureLaw::Hybrid
+             ? s.hybrid_failure.update(st, sigma, tau, sigma_c, open_n, open_s)
+             : s.mohr_coulomb.failure(sigma, tau, sigma_c);
 }
 
 /// One bond's step in canonical order (a = lower gid) from the state in
@@ -134,10 +155,7 @@ ICEDEM_HD ICEDEM_PAIR_INLINE int stepBond(const ParticleView& p, const StepParam
   was = loadBond(p, slot);
   st = was;
   const BondLoad L = parallelBond(s.bond, q.n, q.dist, q.v_rel, q.w_rel, st, s.dt, q.spin_n);
-  const int failure =
-      s.failure == FailureLaw::Hybrid
-          ? s.hybrid_failure.update(st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s)
-          : s.mohr_coulomb.failure(L.sigma, L.tau, L.sigma_c);
+  const int failure = bondFailure(s, st, L.sigma, L.tau, L.sigma_c, L.open_n, L.open_s);
   if (failure == kFailNone) F = bondForces(L, st.damage, s.radius, s.radius, q.n);
   return failure;
 }

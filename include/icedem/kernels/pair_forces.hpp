@@ -79,62 +79,13 @@
 
 #include "icedem/core/hd.hpp"
 #include "icedem/core/vec3.hpp"
+#include "icedem/kernels/bond_lanes.hpp"
 #include "icedem/kernels/forces.hpp"
+#include "icedem/kernels/pair_records.hpp"
 #include "icedem/kernels/step_params.hpp"
 #include "icedem/particle_view.hpp"
 
 namespace icedem {
-
-/// A bonded pair of one rank: e0 evaluates it (owned), e1 is the partner
-/// (owned or ghost); s0, s1 their bond slots (s1 = -1: one-sided).
-struct BondPair {
-  int32_t e0, e1, s0, s1;
-};
-
-/// A listed pair: e0 evaluates it (owned), e1 the partner; two_sided: e1 is
-/// owned and lists e0, so it takes the result too.
-struct ContactPair {
-  int32_t e0, e1, two_sided, pad;
-};
-
-/// What one end of a bond gets this step (per bond slot).
-struct BondEnd {
-  Vec3 f, t;
-};
-
-/// One evaluated touching pair: the results for both ends, and each end's
-/// contact slot holding the pair's history at the start of the step (-1:
-/// none). When the two ends' histories differed, the pair has two records:
-/// the first for e0, the second for e1.
-struct ContactRecord {
-  Vec3 force_a, torque_a, torque_b;
-  Vec3 ds;  ///< the new history
-  double fn;
-  int32_t slot0, slot1;
-};
-
-/// The CPU's scratch for one force evaluation, as plain pointers.
-struct PairView {
-  const BondPair* bond_pairs = nullptr;
-  const ContactPair* contact_pairs = nullptr;
-  BondEnd* bond_end = nullptr;       ///< per bond slot
-  int8_t* bond_fail = nullptr;       ///< per bond slot: failure cause this step, 0 none
-  const int32_t* nbr_end = nullptr;  ///< per neighbour slot: 2 x pair + end (0: e0, 1: e1)
-  int32_t* contact_rec = nullptr;    ///< per contact pair: 2 x record + diverged, -1 apart
-  ContactRecord* records = nullptr;  ///< 2 per contact pair at most
-  int32_t* record_count = nullptr;   ///< records handed out this step
-};
-
-/// The fused sweep's schedule (PairLists::build), per evaluator position k:
-/// particle order[k] lists bond pairs [bond_at[k], bond_at[k + 1]) and
-/// contact pairs [contact_at[k], contact_at[k + 1]); lo[k] <= k is the
-/// lowest position among the pairs its gather reads.
-struct FusedSchedule {
-  const int32_t* order = nullptr;
-  const int32_t* bond_at = nullptr;
-  const int32_t* contact_at = nullptr;
-  const int32_t* lo = nullptr;
-};
 
 /// A pair-pass body run over pairs [offset, offset + n) of a list.
 template <class Body>
@@ -157,6 +108,74 @@ struct BondPairPass {
     BondForces F;
     const int failure =
         stepBond(p, s, e0_is_a ? b.e0 : b.e1, e0_is_a ? b.e1 : b.e0, b.s0, was, st, F);
+    finish(b, e0_is_a, failure, was, st, F);
+  }
+
+  /// Bonded pairs k and k + 1 at once, with the same bits as one at a time
+  /// (core/double2.hpp: each lane runs the scalar operations): the two
+  /// pairs' kinematics and the bond law (stepBond's pairKinematics and
+  /// parallelBond, the same templates) in the two lanes of packed doubles,
+  /// then each bond's failure law and stores as operator() makes them. The
+  /// bond law is one long dependent chain (five square roots, five
+  /// divisions); two independent bonds in one instruction stream overlap
+  /// their chains. The two pairs share no slot, so evaluating them together
+  /// is evaluating them in turn. A pair already broken leaves both to
+  /// operator().
+  void two(int k) const {
+    const BondPair b0 = q.bond_pairs[k], b1 = q.bond_pairs[k + 1];
+    if (p.bond_status[b0.s0] != kBondIntact || p.bond_status[b1.s0] != kBondIntact) {
+      (*this)(k);
+      (*this)(k + 1);
+      return;
+    }
+    using lanes::Double2;
+    const bool a0 = p.gid[b0.e0] < p.gid[b0.e1], a1 = p.gid[b1.e0] < p.gid[b1.e1];
+    const int i0 = a0 ? b0.e0 : b0.e1, j0 = a0 ? b0.e1 : b0.e0;
+    const int i1 = a1 ? b1.e0 : b1.e1, j1 = a1 ? b1.e1 : b1.e0;
+    const PairKinematicsT<Double2> kin =
+        pairKinematicsOf(lanes::pack(positionOf(p, i0), positionOf(p, i1)),
+                         lanes::pack(positionOf(p, j0), positionOf(p, j1)),
+                         lanes::pack(velocityOf(p, i0), velocityOf(p, i1)),
+                         lanes::pack(velocityOf(p, j0), velocityOf(p, j1)),
+                         lanes::pack(spinOf(p, i0), spinOf(p, i1)),
+                         lanes::pack(spinOf(p, j0), spinOf(p, j1)), s.radius);
+    const BondState was0 = loadBond(p, b0.s0), was1 = loadBond(p, b1.s0);
+    BondStateT<Double2> st2;  // the law reads and advances the deformation only
+    st2.us = lanes::pack(was0.us, was1.us);
+    st2.tn = Double2::of(was0.tn, was1.tn);
+    st2.ts = lanes::pack(was0.ts, was1.ts);
+    const BondLoadT<Double2> L =
+        parallelBond(s.bond, kin.n, kin.dist, kin.v_rel, kin.w_rel, st2, s.dt, kin.spin_n);
+    BondState st0 = was0, st1 = was1;
+    st0.us = lanes::lane(st2.us, 0);
+    st1.us = lanes::lane(st2.us, 1);
+    st0.tn = st2.tn.lane0();
+    st1.tn = st2.tn.lane1();
+    st0.ts = lanes::lane(st2.ts, 0);
+    st1.ts = lanes::lane(st2.ts, 1);
+    const int f0 = bondFailure(s, st0, L.sigma.lane0(), L.tau.lane0(), L.sigma_c.lane0(),
+                               L.open_n.lane0(), L.open_s.lane0());
+    const int f1 = bondFailure(s, st1, L.sigma.lane1(), L.tau.lane1(), L.sigma_c.lane1(),
+                               L.open_n.lane1(), L.open_s.lane1());
+    BondForces F0, F1;
+    if (f0 == kFailNone && f1 == kFailNone) {
+      const BondForcesT<Double2> F =
+          bondForces(L, Double2::of(st0.damage, st1.damage), s.radius, s.radius, kin.n);
+      F0 = lanes::lane(F, 0);
+      F1 = lanes::lane(F, 1);
+    } else if (f0 == kFailNone) {
+      F0 = bondForces(lanes::lane(L, 0), st0.damage, s.radius, s.radius, lanes::lane(kin.n, 0));
+    } else if (f1 == kFailNone) {
+      F1 = bondForces(lanes::lane(L, 1), st1.damage, s.radius, s.radius, lanes::lane(kin.n, 1));
+    }
+    finish(b0, a0, f0, was0, st0, F0);
+    finish(b1, a1, f1, was1, st1, F1);
+  }
+
+  /// Stores one evaluated bond: each end's contribution when it holds, the
+  /// state into both ends' slots, a break into both.
+  ICEDEM_PAIR_INLINE void finish(const BondPair& b, bool e0_is_a, int failure, const BondState& was,
+                                 const BondState& st, const BondForces& F) const {
     if (failure == kFailNone) {
       // a gets (force_a, torque_a), b (-force_a, torque_b): negation is
       // exact. Stored from registers, one branch per order: a select between
@@ -368,6 +387,9 @@ struct FusedForces {
   /// of the gain, and 1 (each particle's pairs, then its gather) was 8-16 %
   /// slower than the two passes: three short loops a particle.
   static constexpr int block = 128;
+  /// Bond pairs two at a time (BondPairPass::two; ICEDEM_CPU_PACKED), the
+  /// same bits as one at a time.
+  bool packed = true;
   /// Phase 1 over positions [a, b), block by block: the block's pairs, then
   /// the gathers of its positions, except those that read a pair below
   /// `done`, another chunk's (`done` is a; the first chunk passes the call's
@@ -378,7 +400,11 @@ struct FusedForces {
     const GatherForces gather{p, s, q, f.order};
     for (int k0 = a; k0 < b; k0 += block) {
       const int k1 = k0 + block < b ? k0 + block : b;
-      for (int m = f.bond_at[k0], e = f.bond_at[k1]; m < e; ++m) bonds(m);
+      int mb = f.bond_at[k0];
+      const int eb = f.bond_at[k1];
+      if (packed)
+        for (; mb + 1 < eb; mb += 2) bonds.two(mb);
+      for (; mb < eb; ++mb) bonds(mb);
       for (int m = f.contact_at[k0], e = f.contact_at[k1]; m < e; ++m) contacts(m);
       for (int k = k0; k < k1; ++k)
         if (f.lo[k] >= done) gather(k);

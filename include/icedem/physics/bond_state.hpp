@@ -36,15 +36,19 @@ ICEDEM_HD ICEDEM_INLINE int tallyTotal(int tally) { return tally & 0xff; }
 ICEDEM_HD ICEDEM_INLINE int tallyShear(int tally) { return (tally >> 8) & 0xff; }
 ICEDEM_HD ICEDEM_INLINE int tallyInstant(int tally) { return (tally >> 16) & 0xff; }
 
-struct BondState {
-  Vec3 us;        ///< accumulated shear displacement of b relative to a [m]
-  double tn;      ///< accumulated twist of b relative to a [rad]
-  Vec3 ts;        ///< accumulated bending rotation of b relative to a [rad]
-  double damage;  ///< hybrid model damage D in [0, 1] (eq. 16)
-  double dmax;    ///< largest equivalent opening seen [m] (damage never heals)
-  double d0;      ///< equivalent opening at damage initiation [m], 0 before
-  double t0;      ///< equivalent traction at damage initiation [Pa]
-  double gc;      ///< mixed-mode critical energy at initiation [J/m^2] (eq. 18)
+/// Over R = double; the CPU's bond pass also holds two bonds' states at a
+/// time (R = lanes::Double2) while the law advances their deformation.
+template <class R>
+struct BondStateT {
+  Vec3T<R> us;  ///< accumulated shear displacement of b relative to a [m]
+  R tn;         ///< accumulated twist of b relative to a [rad]
+  Vec3T<R> ts;  ///< accumulated bending rotation of b relative to a [rad]
+  R damage;     ///< hybrid model damage D in [0, 1] (eq. 16)
+  R dmax;       ///< largest equivalent opening seen [m] (damage never heals)
+  R d0;         ///< equivalent opening at damage initiation [m], 0 before
+  R t0;         ///< equivalent traction at damage initiation [Pa]
+  R gc;         ///< mixed-mode critical energy at initiation [J/m^2] (eq. 18)
 };
+using BondState = BondStateT<double>;
 
 }  // namespace icedem
