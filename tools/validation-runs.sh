@@ -26,8 +26,10 @@
 #                 10): an L m sheet fed at x-, cleared C m past the pile axis;
 #                 named wtfeed_V, checkpoints every 4 wall minutes
 #                 (wtfeed_V_more continues it)
-#   strip@MODEL@D the 3 m strip with element diameter D m (the element-size
-#                 sensitivity; MODEL hybrid or mc), named strip_MODEL_DDDDD
+#   strip@MODEL@D[@END]  the 3 m strip with element diameter D m (the
+#                 element-size sensitivity; MODEL hybrid or mc) to END s
+#                 (default 3.0: the [1, 3] s window of the CPU strips in
+#                 docs/validation.md), named strip_MODEL_DDDDD
 #   bohai@MODEL@END@L  the Bohai case (MODEL hybrid or mc, paper width 10 m)
 #                 on an L m sheet to END s (L >= V END + 2 Dp), named
 #                 bohai_MODEL_L
@@ -125,9 +127,10 @@ stream() {
           --set ice.feed=true --set ice.clear_downstream="$c" --set output.snapshot_interval=0 \
           --set output.checkpoint_minutes=4 --end-time "$e" ;;
       strip@*)
-        IFS=@ read -r _ m d <<< "$r"
+        IFS=@ read -r _ m d e <<< "$r"
         local f=inputs/bohai_hybrid.toml; [ "$m" = mc ] && f=inputs/bohai_mohr_coulomb.toml
-        one "strip_${m}_${d/./}" "$f" "${strip[@]}" --set ice.element_diameter="$d" --end-time 1.6 ;;
+        one "strip_${m}_${d/./}" "$f" "${strip[@]}" --set ice.element_diameter="$d" \
+          --set output.checkpoint_minutes=4 --end-time "${e:-3.0}" ;;
       bohai@*)
         IFS=@ read -r _ m e l <<< "$r"
         local f=inputs/bohai_hybrid.toml; [ "$m" = mc ] && f=inputs/bohai_mohr_coulomb.toml
