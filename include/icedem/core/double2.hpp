@@ -18,7 +18,6 @@
 #endif
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #elif defined(__aarch64__)
