@@ -80,6 +80,7 @@ class PairLists {
   std::vector<int8_t> m_bond_fail;
   std::vector<int32_t> m_nbr_end;
   std::vector<int32_t> m_contact_rec;
+  std::vector<int8_t> m_contact_hint;
   // The fused sweep's schedule (FusedSchedule), per evaluator position.
   std::vector<int32_t> m_order, m_bond_at, m_contact_at, m_lo;
   void buildLowestPositions();

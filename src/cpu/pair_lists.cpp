@@ -86,6 +86,9 @@ void PairLists::build(const ParticleView& v, const int32_t* halo) {
   m_bond_end.resize(static_cast<size_t>(no) * kMaxBonds);
   m_bond_fail.assign(static_cast<size_t>(no) * kMaxBonds, 0);
   m_contact_rec.assign(m_contact_pairs.size(), -1);
+  // Particles may have moved in memory and pairs been renumbered: every
+  // end's slot is searched once, at its first step.
+  m_contact_hint.assign(2 * m_contact_pairs.size(), kHintUnknown);
   m_records.reserve(2 * m_contact_pairs.size() + 1);
   m_owned = no;
   m_total = v.n_total;
@@ -131,6 +134,7 @@ PairView PairLists::view() {
   q.bond_fail = m_bond_fail.data();
   q.nbr_end = m_nbr_end.data();
   q.contact_rec = m_contact_rec.data();
+  q.contact_hint = m_contact_hint.data();
   q.records = m_records.data();
   q.record_count = &m_record_count;
   return q;
@@ -138,11 +142,11 @@ PairView PairLists::view() {
 
 double PairLists::bytesPerParticle() {
   // Bond records and causes per slot, a neighbour end per slot, half the
-  // bonds and neighbours as pairs, a record for every pair that can hold a
-  // contact slot (the records of pairs apart are never touched), and the
-  // fused sweep's four words per position.
+  // bonds and neighbours as pairs (with their two slot hints), a record for every pair that can
+  // hold a contact slot (the records of pairs apart are never touched), and the fused sweep's four
+  // words per position.
   const double bond = kMaxBonds * (sizeof(BondEnd) + 1.0) + kMaxBonds / 2.0 * sizeof(BondPair);
-  const double pairs = kMaxNeighbors / 2.0 * (sizeof(ContactPair) + 4.0);
+  const double pairs = kMaxNeighbors / 2.0 * (sizeof(ContactPair) + 4.0 + 2.0);
   const double schedule = 4 * sizeof(int32_t);  // order, bond_at, contact_at, lo
   return bond + kMaxNeighbors * 4.0 + pairs + kMaxContacts / 2.0 * sizeof(ContactRecord) + schedule;
 }

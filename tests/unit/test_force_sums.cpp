@@ -652,7 +652,18 @@ TEST(ForceSums, PairOnceEqualsComputeForcesOnEveryParticle) {
     ParticleSystem once = makeSystem(m, bodies, bonds, g);
     PerParticleSystem each(g);
     static_cast<ParticleSystem&>(each) = once;
-    int64_t failures = 0, overflow = 0, history_steps = 0;
+    int64_t failures = 0, overflow = 0, history_steps = 0, slot_changes = 0;
+    // The centre's contact partners slot by slot: the lists are never
+    // rebuilt here, so the pair pass finds the histories from the slots the
+    // last gather filed them in (PairView::contact_hint); a contact that ends
+    // frees a slot that a pair without one then takes.
+    auto centreSlots = [&] {
+      std::vector<int64_t> partners;  // the centre is body 0, local index 0
+      for (int u = 0; u < kMaxContacts; ++u)
+        partners.push_back(once.host().contact_partner[static_cast<size_t>(u)]);
+      return partners;
+    };
+    std::vector<int64_t> slots = centreSlots();
     for (int n = 0; n < 60; ++n) {
       step(once, s);
       step(each, s);
@@ -663,11 +674,16 @@ TEST(ForceSums, PairOnceEqualsComputeForcesOnEveryParticle) {
       double hist = 0.0;
       for (double v : once.host().cs_x) hist += std::fabs(v);
       history_steps += hist > 0.0;
+      const std::vector<int64_t> now = centreSlots();
+      slot_changes += now != slots && n > 0;
+      slots = now;
     }
-    // Not vacuous: a bond broke, a contact found no slot, histories built up.
+    // Not vacuous: a bond broke, a contact found no slot, histories built up,
+    // and the centre's slots changed hands between rebuilds.
     EXPECT_GE(failures, 1) << model;
     EXPECT_GE(overflow, 1) << model;
     EXPECT_GE(history_steps, 2) << model;
+    EXPECT_GE(slot_changes, 1) << model;
   }
 }
 

@@ -215,10 +215,22 @@ struct BondPairPass {
 };
 
 /// The history particle i keeps for partner gj (zero without a slot) and
-/// the slot holding it (-1).
-inline Vec3 contactHistory(const ParticleView& p, int i, int64_t gj, int32_t& slot) {
-  int free_c;
-  slot = findContactSlot(p, i, gj, free_c);
+/// the slot holding it (-1), found from the end's hint (kHintUnknown: by
+/// searching the slots, as findContactSlot). The hint is what the end's
+/// last gather filed, and nothing writes a particle's contact slots between
+/// its gather and the next step's pair pass but the rebuild, which resets
+/// the hints: so a slot hint holds gj and kHintAbsent means no slot does,
+/// and the slot found is the one the search finds. A hint that does not
+/// hold gj (it cannot happen) falls back on the search.
+inline Vec3 contactHistory(const ParticleView& p, int i, int64_t gj, int8_t hint, int32_t& slot) {
+  if (hint == kHintAbsent) {
+    slot = -1;
+  } else if (hint >= 0 && p.contact_partner[contactSlot(p, i, hint)] == gj) {
+    slot = hint;
+  } else {
+    int free_c;
+    slot = findContactSlot(p, i, gj, free_c);
+  }
   if (slot < 0) return {0.0, 0.0, 0.0};
   const int cq = contactSlot(p, i, slot);
   return {p.cs_x[cq], p.cs_y[cq], p.cs_z[cq]};
@@ -255,9 +267,9 @@ struct ContactPairPass {
     const double overlap = 2.0 * r - kin.dist;
     if (!(overlap > 0.0)) return;
     int32_t slot0, slot1 = -1;
-    const Vec3 ds0 = contactHistory(p, c.e0, g1, slot0);
+    const Vec3 ds0 = contactHistory(p, c.e0, g1, q.contact_hint[2 * k], slot0);
     Vec3 ds1 = ds0;
-    if (c.two_sided) ds1 = contactHistory(p, c.e1, g0, slot1);
+    if (c.two_sided) ds1 = contactHistory(p, c.e1, g0, q.contact_hint[2 * k + 1], slot1);
     const bool diverged = !sameBits(ds0, ds1);
     const int32_t need = diverged ? 2 : 1;
     // One atomic add (OpenMP threads share the counter; relaxed order: the
@@ -333,7 +345,14 @@ struct GatherForces {
       const int ns = neighborSlot(p, i, m);
       const int32_t pe = q.nbr_end[ns];
       const int32_t rc = q.contact_rec[pe >> 1];
-      if (rc < 0) continue;
+      // Each end's hint is written here only (pe is this particle's end):
+      // where this gather files the pair's history, read by the next step's
+      // pass (contactHistory).
+      int8_t& hint = q.contact_hint[pe];
+      if (rc < 0) {
+        hint = kHintAbsent;  // apart: freeUnseenContacts frees its slot
+        continue;
+      }
       const int end = pe & 1;
       const ContactRecord& o = q.records[(rc >> 1) + ((rc & 1) ? end : 0)];
       const bool i_is_a = gi < p.gid[p.nbr[ns]];
@@ -354,8 +373,10 @@ struct GatherForces {
       }
       if (c < 0) {
         ++overflow;  // no slot: the history restarts next step (reported)
+        hint = kHintAbsent;
         continue;
       }
+      hint = static_cast<int8_t>(c);
       const int cq = contactSlot(p, i, c);
       p.contact_partner[cq] = p.gid[p.nbr[ns]];
       p.cs_x[cq] = o.ds.x;

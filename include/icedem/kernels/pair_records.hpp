@@ -39,6 +39,14 @@ struct ContactRecord {
   int32_t slot0, slot1;
 };
 
+/// A contact pair end's hint (PairView::contact_hint): >= 0, the slot its
+/// gather filed the history in last step; kHintAbsent, the last gather
+/// filed none (the pair was apart, or had no free slot), so the end holds
+/// no history for it now; kHintUnknown, not gathered since the lists were
+/// built: the slots must be searched.
+constexpr int8_t kHintAbsent = -1;
+constexpr int8_t kHintUnknown = -2;
+
 /// The CPU's scratch for one force evaluation, as plain pointers.
 struct PairView {
   const BondPair* bond_pairs = nullptr;
@@ -47,6 +55,9 @@ struct PairView {
   int8_t* bond_fail = nullptr;       ///< per bond slot: failure cause this step, 0 none
   const int32_t* nbr_end = nullptr;  ///< per neighbour slot: 2 x pair + end (0: e0, 1: e1)
   int32_t* contact_rec = nullptr;    ///< per contact pair: 2 x record + diverged, -1 apart
+  /// Per contact pair end (2 x pair + end): the contact slot holding the
+  /// pair's history after the last gather (kHintUnknown after a build).
+  int8_t* contact_hint = nullptr;
   ContactRecord* records = nullptr;  ///< 2 per contact pair at most
   int32_t* record_count = nullptr;   ///< records handed out this step
 };
