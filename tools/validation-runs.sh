@@ -26,6 +26,12 @@
 #                 10): an L m sheet fed at x-, cleared C m past the pile axis;
 #                 named wtfeed_V, checkpoints every 4 wall minutes
 #                 (wtfeed_V_more continues it)
+#   wtcoarse@V@END  the coarse compliant wind turbine of docs/validation.md
+#                 ("The compliant wind turbine on the CPU"): the paper's pile
+#                 in a 16.5 m (3 Dp) wide, 3 m long fed sheet of 0.20 m
+#                 elements (2 layers), cleared 5.5 m past the axis, at V m/s
+#                 to END s, 200 Hz; named wtcoarse_V (a CPU-sized case:
+#                 VALIDATION_BACKEND=cpu, ~1 h of a core for 30 s of ice)
 #   strip@MODEL@D[@END]  the 3 m strip with element diameter D m (the
 #                 element-size sensitivity; MODEL hybrid or mc) to END s
 #                 (default 3.0: the [1, 3] s window of the CPU strips in
@@ -126,6 +132,12 @@ stream() {
         one "wtfeed_${v/./}" inputs/wind_turbine.toml --set ice.speed="$v" --set ice.length="$l" \
           --set ice.feed=true --set ice.clear_downstream="$c" --set output.snapshot_interval=0 \
           --set output.checkpoint_minutes=4 --end-time "$e" ;;
+      wtcoarse@*)
+        IFS=@ read -r _ v e <<< "$r"
+        one "wtcoarse_${v/./}" inputs/wind_turbine.toml --set ice.speed="$v" --set ice.length=3 \
+          --set ice.width=16.5 --set ice.element_diameter=0.20 --set ice.feed=true \
+          --set ice.clear_downstream=5.5 --set pile.gap=0.01 --set output.history_interval=0.005 \
+          --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time "$e" ;;
       strip@*)
         IFS=@ read -r _ m d e <<< "$r"
         local f=inputs/bohai_hybrid.toml; [ "$m" = mc ] && f=inputs/bohai_mohr_coulomb.toml
