@@ -66,7 +66,26 @@ IceFeed::IceFeed(const Config& c, const ModelParameters&, const HcpLattice& lat,
   m_rule.axis_y = axis_y;
   m_rule.frag_r =
       c.ice.clear_fragment_distance >= 0.0 ? c.ice.clear_fragment_distance : c.pile.diameter;
+  m_rule.x_up = -1e300;  // set at each event (rule())
   m_state.particles = lat.count();
+}
+
+double IceFeed::feedZoneEdge() const {
+  const int c = -static_cast<int>(m_state.columns_fed + 1);  // the next column's ix
+  double front = -1e300;
+  for (int iy = 0; iy < m_ny; ++iy)
+    for (int iz = 0; iz < m_nz; ++iz) {
+      double x, y, z;
+      m_lat.position(c, iy, iz, x, y, z);
+      front = std::max(front, x);
+    }
+  return front + m_state.shift + m_d;
+}
+
+ClearRule IceFeed::rule() const {
+  ClearRule r = m_rule;
+  r.x_up = feedZoneEdge();
+  return r;
 }
 
 int64_t IceFeed::gidCount() const {
@@ -81,7 +100,7 @@ int64_t IceFeed::gidOf(int ix, int iy, int iz) const {
 std::vector<int64_t> IceFeed::clearing(ParticleSystem& ps, const Communicator& comm,
                                        std::vector<int32_t>& keep) const {
   std::vector<int32_t> marks;
-  ps.clearMarks(m_rule, marks);
+  ps.clearMarks(rule(), marks);
   std::vector<int32_t> gone, cand;
   for (int32_t i = 0; i < static_cast<int32_t>(marks.size()); ++i) {
     if (marks[static_cast<size_t>(i)] == 1) gone.push_back(i);

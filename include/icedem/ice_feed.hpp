@@ -48,8 +48,18 @@ class IceFeed {
   int64_t gidCount() const;
   const FeedState& state() const { return m_state; }
   void restore(const FeedState& s) { m_state = s; }
-  /// The clearing rule (downstream, lateral, fragment region).
-  const ClearRule& rule() const { return m_rule; }
+  /// The clearing rule (downstream, lateral, fragment region; x_up as at
+  /// the next feed event, feedZoneEdge()).
+  ClearRule rule() const;
+  /// [m] At the next feed event, no element that is not driven may lie
+  /// upstream of this x: the new column's most downstream site plus D, so
+  /// within D of a new element there are only the driven rows, which meet
+  /// it at the lattice spacing. An element thrown into the feed zone from
+  /// the crushing zone would overlap a new element by up to D and be thrown
+  /// out at hundreds of m/s (docs/validation.md, "The compliant wind
+  /// turbine on the CPU"); it has left the interaction region and is
+  /// cleared instead.
+  double feedZoneEdge() const;
 
   /// Gid of lattice site (ix, iy, iz); ix < 0: fed column -ix.
   int64_t gidOf(int ix, int iy, int iz) const;

@@ -12,12 +12,15 @@
 
 namespace icedem {
 
-/// Where elements are cleared: downstream of x_down, or laterally outside
-/// [y_lo, y_hi]; fragment candidates: downstream of the pile axis and
-/// farther than frag_r from it.
+/// Where elements are cleared: downstream of x_down, laterally outside
+/// [y_lo, y_hi], or, not driven, upstream of x_up (the feed zone: debris
+/// thrown there would be hit by the column about to be created);
+/// fragment candidates: downstream of the pile axis and farther than frag_r
+/// from it.
 struct ClearRule {
   double x_down;          ///< [m] elements with x > x_down are removed
   double y_lo, y_hi;      ///< [m] elements with y outside are removed
+  double x_up;            ///< [m] elements not driven with x < x_up are removed
   double axis_x, axis_y;  ///< [m] pile axis
   double frag_r;  ///< [m] fragment candidates: x > axis_x and distance from the axis > frag_r
 };
@@ -30,7 +33,8 @@ struct ClearMark {
   ICEDEM_HD void operator()(int i) const {
     const double x = p.x[i], y = p.y[i];
     int m = 0;
-    if (x > r.x_down || y < r.y_lo || y > r.y_hi) {
+    const bool driven = (p.flags[i] & kFlagBoundary) != 0;
+    if (x > r.x_down || y < r.y_lo || y > r.y_hi || (x < r.x_up && !driven)) {
       m = 1;
     } else if (x > r.axis_x) {
       const double dx = x - r.axis_x, dy = y - r.axis_y;
