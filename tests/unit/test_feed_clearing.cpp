@@ -33,6 +33,20 @@ std::vector<int32_t> marks(const std::vector<Element>& els, const ClearRule& r) 
   return out;
 }
 
+// A sheet within |y| <= 5 m, cleared past x = 10 m, the pile axis at x = 5 m,
+// fragments beyond 2 m of it; x_up: the feed zone's edge.
+ClearRule ruleWithFeedZone(double x_up) {
+  ClearRule r{};
+  r.x_down = 10.0;
+  r.y_lo = -5.0;
+  r.y_hi = 5.0;
+  r.x_up = x_up;
+  r.axis_x = 5.0;
+  r.axis_y = 0.0;
+  r.frag_r = 2.0;
+  return r;
+}
+
 // The feed zone: at a feed event the new column is created at the sheet's
 // x- edge; an element that is not driven and lies within D of it (or
 // upstream) was thrown there from the crushing zone and is removed, so no
@@ -41,14 +55,7 @@ std::vector<int32_t> marks(const std::vector<Element>& els, const ClearRule& r) 
 // at 204 m/s three steps later). Driven elements there are the sheet's own
 // boundary rows and stay.
 TEST(FeedClearing, DebrisInTheFeedZoneGoesTheDrivenRowsStay) {
-  ClearRule r{};
-  r.x_down = 10.0;
-  r.y_lo = -5.0;
-  r.y_hi = 5.0;
-  r.x_up = -0.2;
-  r.axis_x = 5.0;
-  r.axis_y = 0.0;
-  r.frag_r = 2.0;
+  const ClearRule r = ruleWithFeedZone(-0.2);
   const std::vector<int32_t> m = marks({{-0.38, 4.9, false},  // debris beside the driven rows
                                         {-0.30, 1.0, true},   // the newest driven column
                                         {-0.19, 1.0, false},  // the sheet, just downstream
@@ -63,13 +70,7 @@ TEST(FeedClearing, DebrisInTheFeedZoneGoesTheDrivenRowsStay) {
 // Without a feed event due the rule's x_up is -inf: nothing is cleared for
 // lying upstream, as before the feed zone was cleared.
 TEST(FeedClearing, NoFeedZoneNoUpstreamClearing) {
-  ClearRule r{};
-  r.x_down = 10.0;
-  r.y_lo = -5.0;
-  r.y_hi = 5.0;
-  r.x_up = -1e300;
-  r.axis_x = 5.0;
-  r.frag_r = 2.0;
+  const ClearRule r = ruleWithFeedZone(-1e300);
   EXPECT_EQ(marks({{-28.0, 0.0, false}, {-0.3, 0.0, false}}, r), (std::vector<int32_t>{0, 0}));
 }
 
