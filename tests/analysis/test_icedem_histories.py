@@ -151,6 +151,39 @@ class LoadingStrip(unittest.TestCase):
         self.assertGreater(r["evidence"]["moving_with_ice_share"], 0.5)
 
 
+VALIDATION = os.path.join(syn.REPO, "validation")
+
+
+class CompliantWindTurbineAt004(unittest.TestCase):
+    """validation/cpu_wtfeed_D020_V004.h5: the paper's compliant pile in a fed
+    sheet of 0.20 m elements at 0.04 m/s, 65.6 s (docs/validation.md, "The
+    compliant wind turbine on the CPU"): the start-up cycle, 29 s of load
+    building up to 2.7 MN with the pile carried by the ice (few failures),
+    then a drop within 0.1 s and a burst of 2,000 failures, and two smaller
+    cycles after 44 s. The verdict with default options must be
+    intermittent crushing, and say that the cycles it counts (the start-up
+    one; the later drops are small against its 2.7 MN) give no period."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.r = analyze(os.path.join(VALIDATION, "cpu_wtfeed_D020_V004.h5"))[0]
+
+    def test_intermittent_crushing_with_one_cycle(self):
+        self.assertEqual(self.r["regime"], regime.ICR)
+        # one cycle in the record: a period is only bounded from below
+        self.assertEqual(self.r["regime_confidence"], "low")
+        self.assertEqual(self.r["evidence"]["cycles"]["count"], 1)
+
+    def test_the_three_stages_evidence(self):
+        c = self.r["evidence"]["cycles"]
+        # the pile moves with the ice through the rise (98 % of it in the record)
+        self.assertGreater(c["moving_with_ice_in_rises"], 0.9)
+        # failures concentrated in the drop (13 x the rate elsewhere; 2 x is the rule)
+        self.assertGreater(c["failure_rate_ratio_drops"], 5.0)
+        # a slow rise and a sudden drop (rise/drop 15; 2 is the rule)
+        self.assertGreater(c["shape_ratio"], 5.0)
+
+
 def _binary():
     path = os.environ.get("ICEDEM_BINARY") or os.path.join(syn.REPO, "build", "icedem")
     return path if os.access(path, os.X_OK) else None
