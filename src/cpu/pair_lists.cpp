@@ -142,9 +142,9 @@ PairView PairLists::view() {
 
 double PairLists::bytesPerParticle() {
   // Bond records and causes per slot, a neighbour end per slot, half the
-  // bonds and neighbours as pairs (with their two slot hints), a record for every pair that can
-  // hold a contact slot (the records of pairs apart are never touched), and the fused sweep's four
-  // words per position.
+  // bonds and neighbours as pairs (with their two slot hints), a record for
+  // every pair that can hold a contact slot (the records of pairs apart are
+  // never touched), and the fused sweep's four words per position.
   const double bond = kMaxBonds * (sizeof(BondEnd) + 1.0) + kMaxBonds / 2.0 * sizeof(BondPair);
   const double pairs = kMaxNeighbors / 2.0 * (sizeof(ContactPair) + 4.0 + 2.0);
   const double schedule = 4 * sizeof(int32_t);  // order, bond_at, contact_at, lo
