@@ -97,13 +97,15 @@ def _poisson(rng, rate):
 
 
 def intermittent_crushing(path, period=4.0, f_n=1.0, speed=0.04, loading=0.85,
-                          duration=60.0, seed=1, contact=CONTACT, **attrs):
+                          duration=60.0, seed=1, contact=CONTACT, ringing=0.0, **attrs):
     """Saw-tooth load of `period` (well below f_n in frequency): for the
     first `loading` share of each cycle the pile moves with the ice
     (pile_vx = V plus 1 % noise, so relative velocity ~ 0) and the load grows
     with the displacement; then the ice fails, the load drops and the pile
     springs back. Failures burst during the drop (paper, Fig. 15). The first
-    cycle starts at `contact`."""
+    cycle starts at `contact`. `ringing`: the carried pile also rings at f_n
+    with this velocity amplitude in units of V, restarted at each cycle, as
+    the wind turbine's does (docs/validation.md)."""
     rng = np.random.default_rng(seed)
     t = _time(duration)
     k = stiffness(f_n)
@@ -113,6 +115,11 @@ def intermittent_crushing(path, period=4.0, f_n=1.0, speed=0.04, loading=0.85,
     x = np.where(load_phase, speed * s * period, rise * (1.0 - (s - loading) / (1.0 - loading)))
     vx = np.where(load_phase, speed + 0.01 * speed * rng.standard_normal(t.size),
                   -rise / ((1.0 - loading) * period))
+    if ringing:
+        phase = 2.0 * np.pi * f_n * s * period
+        vx = vx + np.where(load_phase, ringing * speed * np.sin(phase), 0.0)
+        x = x + np.where(load_phase, ringing * speed / (2.0 * np.pi * f_n) * (1.0 - np.cos(phase)),
+                         0.0)
     force = 1.0e5 + k * x + 5.0e3 * rng.standard_normal(t.size)
     failures = _poisson(rng, np.where(load_phase, 20.0, 400.0))
     before = t < contact

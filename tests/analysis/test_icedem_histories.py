@@ -16,7 +16,7 @@ import unittest
 
 import synthetic_history as syn
 from icedem_analysis import regime
-from icedem_analysis.analysis import analyze
+from icedem_analysis.analysis import Settings, analyze
 
 FIXTURES = os.path.join(syn.HERE, "fixtures")
 
@@ -182,6 +182,30 @@ class CompliantWindTurbineAt004(unittest.TestCase):
         self.assertGreater(c["failure_rate_ratio_drops"], 5.0)
         # a slow rise and a sudden drop (rise/drop 15; 2 is the rule)
         self.assertGreater(c["shape_ratio"], 5.0)
+
+
+class CompliantWindTurbineAfterStartUp(unittest.TestCase):
+    """The same history from 44 s, after the start-up cycle: a rise to 1.1 MN
+    (low-passed) from 51 to 62.4 s with the pile following the ice, then a
+    drop and a failure burst. Its ringing (+-0.01-0.02 m/s at V = 0.04 m/s)
+    keeps |v_rel| as sampled below 0.1 V only 17.6 % of the window; the
+    verdict was indeterminate until the ICR rule read the running median over
+    a natural period."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.r = analyze(os.path.join(VALIDATION, "cpu_wtfeed_D020_V004.h5"),
+                        Settings(t_from=44.0))[0]
+
+    def test_intermittent_crushing(self):
+        self.assertEqual(self.r["regime"], regime.ICR)
+
+    def test_carried_although_ringing(self):
+        e = self.r["evidence"]
+        # as sampled 17.6 %; from the running median 30.6 % (the rise 53-61 s carried
+        # throughout, 44-51 s at about half the ice speed, not carried)
+        self.assertLess(e["moving_with_ice_share"], regime.ICR_MIN_SHARE)
+        self.assertGreater(e["carried_by_ice_share"], regime.ICR_MIN_SHARE)
 
 
 def _binary():

@@ -7,8 +7,10 @@ import shutil
 import tempfile
 import unittest
 
+import numpy as np
+
 import synthetic_history as syn
-from icedem_analysis import regime
+from icedem_analysis import regime, statistics
 from icedem_analysis.analysis import Settings, analyze
 from icedem_analysis.errors import InputError
 from icedem_analysis.spectra import WelchOptions
@@ -87,6 +89,64 @@ class TwoLongSawToothCycles(_Files):
         r, _ = analyze(self.path, Settings(t_from=5.0, welch=WelchOptions(segments=2)))
         self.assertEqual(r["regime"], regime.ICR)
         self.assertEqual(r["evidence"]["cycles"]["count"], 2)
+
+
+class RingingPileCarriedByTheIce(_Files):
+    """The paper's cycle (8.5 s, 2.4 natural periods of the wind turbine),
+    rising for 75 % of it, with the carried pile ringing at f_n by 0.5 V, as
+    the wind turbine's does at 0.04 m/s (docs/validation.md). As sampled,
+    |v_rel| is below 0.1 V only where the ringing crosses zero; the ICR rule
+    reads the relative velocity's running median over one natural period."""
+
+    LOADING = 0.75
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.result, _ = analyze(syn.intermittent_crushing(
+            f"{cls.tmp}/ringing.h5", period=8.5, f_n=F_N_WT, loading=cls.LOADING, duration=60.0,
+            contact=3.0, ringing=0.5))
+
+    def test_intermittent_crushing(self):
+        self.assertEqual(self.result["regime"], regime.ICR)
+
+    def test_raw_share_too_short_for_the_rule(self):
+        # a sinusoid of amplitude 0.5 V is within 0.1 V of its centre 2/pi asin(0.2) =
+        # 12.8 % of the time; 75 % of each cycle rings: 9.6 %, below ICR's 20 %. The 1 %
+        # noise on the carried pile moves this by < 0.5 %: tolerance 1 %
+        share = self.result["evidence"]["moving_with_ice_share"]
+        self.assertLess(share, regime.ICR_MIN_SHARE)
+        self.assertAlmostEqual(share, self.LOADING * 0.128, delta=0.01)
+
+    def test_carried_share_from_the_running_median(self):
+        # the median over one natural period T is the loading value once the part of
+        # the window in the loading stage holds the ringing's median within 0.1 V:
+        # its quantile 1/2 + asin(0.2)/pi = 0.564 of it, so 0.5/0.564 = 0.887 of the
+        # window, the centre 0.387 T inside the stage. Each loading stage keeps at
+        # least 6.375 s - 2 x 0.387 x 3.546 s = 3.63 s of 8.5 s (42.7 %), at most all
+        # of it (75 %)
+        carried = self.result["evidence"]["carried_by_ice_share"]
+        self.assertGreaterEqual(carried, 0.427)
+        self.assertLessEqual(carried, self.LOADING + 0.01)
+        self.assertGreater(self.result["evidence"]["cycles"]["moving_with_ice_in_rises"],
+                           regime.MOVING_IN_RISES)
+
+
+class PeriodMedian(_Files):
+    def test_ringing_about_a_mean_gives_the_mean(self):
+        # 0.3 + 2 sin(2 pi f_n t) at 200 Hz: the window is round(fs / f_n) samples made
+        # odd, one sample off a whole period at most, which shifts the median by at
+        # most the sinusoid's slope over half a sample: 2 x pi / 709 = 0.0089
+        fs, f_n = 200.0, F_N_WT
+        t = np.arange(0.0, 40.0, 1.0 / fs)
+        median = statistics.period_median(0.3 + 2.0 * np.sin(2.0 * np.pi * f_n * t), fs, f_n)
+        inner = slice(int(fs / f_n), -int(fs / f_n))   # the window lies within the record
+        np.testing.assert_allclose(median[inner], 0.3, atol=2.0 * np.pi / 709)
+
+    def test_random_crushing_is_never_carried(self):
+        # the synthetic random crushing keeps the pile near rest: v_rel ~ V
+        r, _ = analyze(syn.continuous_brittle_crushing(f"{self.tmp}/cbr.h5"))
+        self.assertEqual(r["evidence"]["carried_by_ice_share"], 0.0)
 
 
 class ThreeLongCycles(_Files):

@@ -102,6 +102,10 @@ def _analyze(hist, s):
     displacement = statistics.displacement_statistics(disp)
     rate = statistics.failure_rate(hist, window)
     share = statistics.moving_with_ice_share(v_rel, a["ice_speed"], s.moving_fraction)
+    # the pile carried by the ice: v_rel with the pile's ringing taken out (ICR, CBR);
+    # lock-in is a ringing at f_n, so FLI keeps the velocity as sampled
+    v_carried = statistics.period_median(v_rel, fs, f_n) if not fixed else v_rel
+    carried = statistics.moving_with_ice_share(v_carried, a["ice_speed"], s.moving_fraction)
 
     cutoff = s.acf_cutoff
     if cutoff is None:
@@ -111,14 +115,14 @@ def _analyze(hist, s):
     disp_acf = spectra.first_acf_peak(disp, fs) if not fixed else spectra.AcfPeak(None, 0.0)
     threshold = s.moving_fraction * a["ice_speed"] if a["ice_speed"] > 0 else None
     load_cycles = None if fixed else cycles_mod.load_cycles(
-        spectra.lowpass(force, fs, cycles_mod.CYCLE_LOWPASS * f_n), failures, v_rel, fs,
+        spectra.lowpass(force, fs, cycles_mod.CYCLE_LOWPASS * f_n), failures, v_carried, fs,
         threshold, window.t_start)
     evidence = regime.Evidence(
         fixed=fixed, natural_frequency=f_n, ice_speed=a["ice_speed"],
         dominant_frequency=f_dom, bin_width=dominant_psd.bin_width,
         load_period=load_acf.period, load_acf=load_acf.height,
         displacement_period=disp_acf.period, displacement_acf=disp_acf.height,
-        moving_with_ice=share, contact=touching, cycles=load_cycles,
+        moving_with_ice=share, carried_by_ice=carried, contact=touching, cycles=load_cycles,
         window_periods=periods, welch_segments=force_psd.segments,
         segment_periods=segment_periods, window_note=window.shortened,
     )
@@ -204,6 +208,7 @@ def _analyze(hist, s):
             "displacement_acf_peak": disp_acf.height,
             "moving_with_ice_share": share,
             "moving_with_ice_threshold": s.moving_fraction * a["ice_speed"],
+            "carried_by_ice_share": carried,
             "coherence_load_failures_at_dominant": evidence.coherence,
             "coherence_load_failures_at_load_frequency": evidence.coherence_load_frequency,
             "contact": _contact_dict(touching),

@@ -64,7 +64,7 @@ class Cycles:
     failure_ratio: float = None          # failure rate in the drops / rate outside them
     failures_in_drops: float = None      # share of the window's failures that fall in the drops
     drop_time_share: float = None        # share of the window taken by the drops
-    moving_in_rises: float = None        # share of rise time with |v_rel| < fraction V
+    moving_in_rises: float = None        # share of rise time with |v_rel| < fraction V (v_rel as given)
 
     @property
     def count(self):

@@ -154,6 +154,7 @@ class Evidence:
     displacement_period: float = None
     displacement_acf: float = 0.0
     moving_with_ice: float = None    # share of time |v_rel| < 0.1 V
+    carried_by_ice: float = None     # same, v_rel's running median over one natural period
     coherence: float = None          # load vs bond failures at dominant frequency
     coherence_load_frequency: float = None  # same, at the load frequency
     contact: object = None           # contact.Contact (None: sustained contact assumed)
@@ -282,7 +283,7 @@ def _cycle_checks(ev):
                        FAILURE_BURST_RATIO else "not concentrated",
                        f"concentrated if >= {FAILURE_BURST_RATIO:g} x"))
     if c.moving_in_rises is not None:
-        checks.append(("moving with the ice in the rises", f"{_pct(c.moving_in_rises)} of the rise time",
+        checks.append(("carried by the ice in the rises", f"{_pct(c.moving_in_rises)} of the rise time",
                        "pile carried by the ice while the load builds" if c.moving_in_rises >=
                        MOVING_IN_RISES else "pile not carried", f">= {MOVING_IN_RISES:.0%}"))
     return checks
@@ -356,6 +357,9 @@ def classify(ev):
 def _compliant(ev, checks, periodic, character):
     f_n = ev.natural_frequency
     share = ev.moving_with_ice
+    # ICR and CBR judge the pile carried by the ice on v_rel with its ringing
+    # taken out; evidence without it (built by hand) falls back on the raw share
+    carried = ev.carried_by_ice if ev.carried_by_ice is not None else share
     lo, hi = LOCK_IN_BAND
     f_load = ev.load_frequency
     load_ratio = f_load / f_n if f_load else None
@@ -365,12 +369,12 @@ def _compliant(ev, checks, periodic, character):
     load_band = _band_outcome(load_ratio)
     disp_band = _band_outcome(disp_ratio, tol)
     moving_fli = share is not None and share >= FLI_MIN_SHARE
-    moving_icr = share is not None and share >= ICR_MIN_SHARE
+    moving_icr = carried is not None and carried >= ICR_MIN_SHARE
     if share is None:
-        moving = "ice speed is 0"
+        moving = carried_outcome = "ice speed is 0"
     else:
-        moving = ("enough for ICR and FLI" if moving_icr else
-                  "enough for FLI only" if moving_fli else "too short for ICR and FLI")
+        moving = "enough for FLI" if moving_fli else "too short for FLI"
+        carried_outcome = "enough for ICR" if moving_icr else "too short for ICR"
     synchronised = (ev.coherence_load_frequency or 0.0) >= COHERENT
     source = ev.load_frequency_source
     checks += [
@@ -381,7 +385,10 @@ def _compliant(ev, checks, periodic, character):
         ("displacement PSD peak / f_n", f"{_fmt(ev.dominant_frequency)} Hz / {f_n:.3g} Hz = "
          f"{_fmt(disp_ratio)}", disp_band, f"lock-in band {lo}..{hi} +- 1 bin"),
         ("time moving with the ice", f"{_pct(share)} with |v_rel| < {MOVING_WITH_ICE_FRACTION:g} V",
-         moving, f"FLI >= {FLI_MIN_SHARE:.0%}, ICR >= {ICR_MIN_SHARE:.0%}"),
+         moving, f"FLI >= {FLI_MIN_SHARE:.0%}"),
+        ("time carried by the ice", f"{_pct(carried)} with |v_rel| < {MOVING_WITH_ICE_FRACTION:g} V, "
+         "v_rel's running median over one natural period (the pile's ringing taken out)",
+         carried_outcome, f"ICR >= {ICR_MIN_SHARE:.0%}; below it and no saw-tooth bursts: CBR"),
     ]
     checks += _cycle_checks(ev)
     checks.append(("coherence load / bond failures", f"{_fmt(ev.coherence, '.2f')} at the dominant "
@@ -403,12 +410,12 @@ def _compliant(ev, checks, periodic, character):
         return Verdict(FLI, character, "periodic load and displacement at the natural frequency, "
                        "the pile moving with the ice for part of each cycle: frequency lock-in",
                        checks, caveats)
-    icr, why_not_icr = _icr(ev, share)
+    icr, why_not_icr = _icr(ev, carried)
     if icr is not None:
         icr.checks = checks
         return icr
     bursts = _saw_tooth_bursts(ev)
-    if not periodic and (share is None or share < ICR_MIN_SHARE) and not bursts:
+    if not periodic and (carried is None or carried < ICR_MIN_SHARE) and not bursts:
         caveats = _window_caveats(ev, spectral=True)
         if share is not None and share >= FLI_MIN_SHARE:
             caveats.append((f"the pile moves with the ice {_pct(share)} of the time: more than random "
@@ -420,8 +427,8 @@ def _compliant(ev, checks, periodic, character):
         if ev.load_period is not None and ev.load_acf >= PERIODIC_ACF * 0.8:
             caveats.append((f"load autocorrelation {ev.load_acf:.2f}, near the {PERIODIC_ACF} of a "
                             "periodic load", MINOR))
-        still = ("the pile never moves with the ice" if not share else
-                 f"the pile moves with the ice only {_pct(share)} of the time")
+        still = ("the pile is never carried by the ice" if not carried else
+                 f"the pile is carried by the ice only {_pct(carried)} of the time")
         return Verdict(CBR, character, "the load has no dominant periodicity (random, broadband) and "
                        f"{still}: continuous brittle crushing", checks, caveats)
     why = []
@@ -435,7 +442,8 @@ def _compliant(ev, checks, periodic, character):
         why.append(f"the Welch segments hold {ev.segment_periods:.3g} natural periods (< 2): the "
                    "displacement peak is not resolved")
     why += why_not_icr
-    what = "periodic load" if periodic else f"the pile moves with the ice {_pct(share)} of the time"
+    what = ("periodic load" if periodic else
+            f"the pile is carried by the ice {_pct(carried)} of the time")
     return Verdict(INDETERMINATE, character, f"{what}, but neither the FLI nor the ICR rule holds ("
                    + "; ".join(why) + ")", checks)
 
@@ -462,7 +470,8 @@ def _saw_tooth_bursts(ev):
 
 
 def _icr(ev, share):
-    """The ICR rule: the pile moves with the ice >= 20 % of the time, the load
+    """The ICR rule: the pile is carried by the ice (`share`: |v_rel| with its
+    ringing taken out below 0.1 V) >= 20 % of the time, the load
     builds up slowly and drops suddenly (saw-tooth), at least one drop, cycle
     period (or, with one drop, the rise before it) above 1.25 natural periods.
     Returns (Verdict or None, reasons it fails)."""
@@ -470,7 +479,7 @@ def _icr(ev, share):
     f_n = ev.natural_frequency
     why = []
     if share is None or share < ICR_MIN_SHARE:
-        why.append(f"the pile moves with the ice {_pct(share)} of the time (ICR needs "
+        why.append(f"the pile is carried by the ice {_pct(share)} of the time (ICR needs "
                    f"{ICR_MIN_SHARE:.0%})")
     if c is None or c.count == 0:
         why.append("no load drop in the window (a load still building up: run longer)")
@@ -493,7 +502,7 @@ def _icr(ev, share):
     if c.period_cv is not None and c.period_cv > REGULAR_CV:
         caveats.append((f"irregular cycles (spacing CV {c.period_cv:.2f})", MINOR))
     if _near_above(share, ICR_MIN_SHARE):
-        caveats.append((f"the pile moves with the ice {_pct(share)} of the time, near the "
+        caveats.append((f"the pile is carried by the ice {_pct(share)} of the time, near the "
                         f"{ICR_MIN_SHARE:.0%} of ICR", MINOR))
     if _near_above(c.shape_ratio, SAWTOOTH_RATIO) or c.shape_from_partial:
         caveats.append((f"saw-tooth shape weak or from partial rises only (rise/drop "
@@ -505,7 +514,7 @@ def _icr(ev, share):
         caveats.append((f"the ice bears on the pile only {_pct(touching.share)} of the window",
                         MINOR))
     if c.moving_in_rises is not None and c.moving_in_rises < MOVING_IN_RISES:
-        caveats.append((f"the pile moves with the ice only {_pct(c.moving_in_rises)} of the rise time",
+        caveats.append((f"the pile is carried by the ice only {_pct(c.moving_in_rises)} of the rise time",
                         MINOR))
     cycle = (f"{c.count} cycles of {c.period:.3g} s ({c.period * f_n:.3g} natural periods)"
              if c.period is not None else
@@ -514,7 +523,7 @@ def _icr(ev, share):
              c.failure_ratio >= FAILURE_BURST_RATIO else "")
     return Verdict(ICR, "periodic saw-tooth" if c.count >= 2 else "saw-tooth",
                    f"saw-tooth load ({cycle}, rising {c.shape_ratio:.3g} x as long as it drops), the "
-                   f"pile moving with the ice {_pct(share)} of the window"
+                   f"pile carried by the ice {_pct(share)} of the window"
                    + (f" and {_pct(c.moving_in_rises)} of the rise time" if c.moving_in_rises
                       is not None else "")
                    + f"{burst}: intermittent crushing", [], caveats), []

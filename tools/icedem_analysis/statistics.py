@@ -4,14 +4,16 @@
 * ice load: maximum, mean, load peaks (scipy.signal.find_peaks) and their
   maximum and mean (the paper's Fig. 13a), share of time without load;
 * pile displacement: mean, vibration amplitude (paper's Fig. 13b);
-* bond failure rate and the share of time the pile moves with the ice.
+* bond failure rate and the share of time the pile moves with the ice, on
+  the relative velocity as sampled and on its running median over one
+  natural period (the pile carried by the ice, its ringing taken out).
 """
 
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import signal
+from scipy import ndimage, signal
 
 from .errors import InputError
 
@@ -259,3 +261,27 @@ def moving_with_ice_share(v_rel, ice_speed, fraction):
     if ice_speed <= 0:
         return None
     return float(np.mean(np.abs(np.asarray(v_rel)) < fraction * ice_speed))
+
+
+def period_median(v_rel, fs, natural_frequency):
+    """Running median of the relative velocity over one natural period
+    (centred, odd length, the edge samples repeated at the ends).
+
+    A pile carried by the ice rings about the ice velocity at its natural
+    frequency: the wind turbine at 0.04 m/s rings by +-0.01-0.02 m/s, a
+    quarter to a half of V, while the load builds up with the pile following
+    the ice (docs/validation.md), so the sampled |v_rel| is below 0.1 V only
+    near the crossings. Over a whole natural period the median of a ringing about a
+    mean is that mean. It is a median rather than a mean because a mean over
+    a window that reaches into a spring-back (v_rel of tens of V) is spoilt
+    for half a period on each side of every drop, which would take two
+    natural periods out of each loading stage (the paper's is 1.6 natural
+    periods long); the median follows the loading value until half the window
+    lies beyond the drop (for a ringing of V/2 it loses 0.39 natural periods
+    at each end of a loading stage, docs/analysis.md section 5)."""
+    v = np.asarray(v_rel, dtype=float)
+    width = int(round(fs / natural_frequency)) if natural_frequency > 0 else 1
+    width = max(1, min(width, v.size)) | 1
+    if width <= 1:
+        return v
+    return ndimage.median_filter(v, size=width, mode="nearest")
