@@ -208,6 +208,22 @@ class CompliantWindTurbineAfterStartUp(unittest.TestCase):
         self.assertGreater(e["carried_by_ice_share"], regime.ICR_MIN_SHARE)
 
 
+class CompliantWindTurbineAt10(unittest.TestCase):
+    """validation/cpu_wtfeed_D020_V10.h5 from 2 s (after the first push): the
+    pile never within 0.1 V of the ice, the load in bursts whose
+    autocorrelation peaks at 1.07 s (r1 = 0.50, 3.3 f_n): the ice failing
+    every 1.07 m of travel. Random crushing, with that periodicity said; it
+    was indeterminate while any periodic load outside the lock-in band was."""
+
+    def test_random_crushing_at_the_ice_failure_rate(self):
+        r = analyze(os.path.join(VALIDATION, "cpu_wtfeed_D020_V10.h5"), Settings(t_from=2.0))[0]
+        self.assertEqual(r["regime"], regime.CBR)
+        self.assertTrue(r["evidence"]["load_periodic"])
+        self.assertGreater(r["evidence"]["load_to_natural"], regime.LOCK_IN_BAND[1])
+        self.assertEqual(r["evidence"]["moving_with_ice_share"], 0.0)
+        self.assertTrue(any("its own rate" in c for c in r["regime_caveats"]))
+
+
 def _binary():
     path = os.environ.get("ICEDEM_BINARY") or os.path.join(syn.REPO, "build", "icedem")
     return path if os.access(path, os.X_OK) else None

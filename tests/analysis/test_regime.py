@@ -210,6 +210,17 @@ class RuleOrder(unittest.TestCase):
         self.assertEqual(classify(self.evidence(load_period=0.5,
                                                 cycles=saw_tooth_cycles(period=0.5))).regime,
                          regime.INDETERMINATE)
+        # the same load at 2 f_n with the pile never near the ice speed (m = 0, so no
+        # lock-in) and no slow build-up: the ice failing at its own rate, CBR with that
+        # said; with m = 4.9 % too, and with m = 5 % (FLI's share) not
+        fast = saw_tooth_cycles(period=0.5, shape=1.0, failure_ratio=1.0)
+        for m, expected in ((0.0, regime.CBR), (0.049, regime.CBR), (0.05, regime.INDETERMINATE)):
+            v = classify(self.evidence(load_period=0.5, cycles=fast, moving_with_ice=m,
+                                       carried_by_ice=0.0))
+            self.assertEqual(v.regime, expected, m)
+        v = classify(self.evidence(load_period=0.5, cycles=fast, moving_with_ice=0.0,
+                                   carried_by_ice=0.0))
+        self.assertIn("failure length V / f_F = 0.05 m", " ".join(t for t, _ in v.caveats))
         # lock-in band edge 0.8 f_n is inside (load period 1.25 s), 0.79 is ICR
         self.assertEqual(classify(self.evidence(load_period=1.25, dominant_frequency=0.8,
                                                 cycles=saw_tooth_cycles(period=1.25))).regime,

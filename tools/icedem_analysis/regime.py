@@ -415,8 +415,19 @@ def _compliant(ev, checks, periodic, character):
         icr.checks = checks
         return icr
     bursts = _saw_tooth_bursts(ev)
-    if not periodic and (carried is None or carried < ICR_MIN_SHARE) and not bursts:
+    # a load periodic above the lock-in band while the pile never meets the ice speed
+    # (no lock-in, m < 5 %) is the ice failing at its own rate, V / f_F per failure
+    # length: a property of the ice, not a response of the structure
+    ice_rate = (periodic and load_ratio is not None and load_ratio > hi and share is not None
+                and share < FLI_MIN_SHARE)
+    if ((not periodic or ice_rate) and (carried is None or carried < ICR_MIN_SHARE)
+            and not bursts):
         caveats = _window_caveats(ev, spectral=True)
+        if ice_rate:
+            caveats.append((f"the load is periodic at {load_ratio:.3g} f_n ({f_load:.3g} Hz, first "
+                            f"autocorrelation peak {ev.load_acf:.2f}): the ice failing at its own "
+                            f"rate, a failure length V / f_F = {ev.ice_speed / f_load:.3g} m, not a "
+                            "response of the pile", MINOR))
         if share is not None and share >= FLI_MIN_SHARE:
             caveats.append((f"the pile moves with the ice {_pct(share)} of the time: more than random "
                             f"crushing, where the relative velocity stays near V", MINOR))
@@ -424,13 +435,16 @@ def _compliant(ev, checks, periodic, character):
         if c is not None and c.share < CONTINUOUS_CONTACT_SHARE:
             caveats.append((f"the ice bears on the pile only {_pct(c.share)} of the window: random "
                             "crushing with contact gaps rather than continuous", MINOR))
-        if ev.load_period is not None and ev.load_acf >= PERIODIC_ACF * 0.8:
+        if not ice_rate and ev.load_period is not None and ev.load_acf >= PERIODIC_ACF * 0.8:
             caveats.append((f"load autocorrelation {ev.load_acf:.2f}, near the {PERIODIC_ACF} of a "
                             "periodic load", MINOR))
         still = ("the pile is never carried by the ice" if not carried else
                  f"the pile is carried by the ice only {_pct(carried)} of the time")
-        return Verdict(CBR, character, "the load has no dominant periodicity (random, broadband) and "
-                       f"{still}: continuous brittle crushing", checks, caveats)
+        load = ("the load's only periodicity is the ice's own failure rate, far above the "
+                "natural frequency, and" if ice_rate else
+                "the load has no dominant periodicity (random, broadband) and")
+        return Verdict(CBR, "periodic at the ice failure rate" if ice_rate else character,
+                       f"{load} {still}: continuous brittle crushing", checks, caveats)
     why = []
     if periodic and not (load_in_band and disp_in_band):
         why.append("load and displacement frequencies not both in the lock-in band")
