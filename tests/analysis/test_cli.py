@@ -135,6 +135,24 @@ class Plots(_Runs):
         image = mpimg.imread(obj["plots"][-1])
         self.assertEqual(image.shape[1], int(round((4.5 * 2 + 1.0) * 110)))
 
+    def test_sweep_window_per_run(self):
+        # RUN@FROM:TO replaces --from/--to for that run only; the table shows each window
+        code, out, err = run_main("sweep", f"{self.icr}@20:30", self.cbr, "--from", "15", "--json")
+        self.assertEqual(code, 0, err)
+        windows = {r["file"]: r["window"] for r in json.loads(out)["runs"]}
+        self.assertAlmostEqual(windows[self.icr]["t_start"], 20.0, delta=syn.DT)
+        self.assertAlmostEqual(windows[self.icr]["t_end"], 30.0, delta=syn.DT)
+        self.assertAlmostEqual(windows[self.cbr]["t_start"], 15.0, delta=syn.DT)
+        code, out, err = run_main("sweep", f"{self.icr}@:30", f"{self.cbr}@12")
+        self.assertEqual(code, 0, err)
+        self.assertIn("window (s)", out.splitlines()[0])
+        for bad, message in ((f"{self.icr}@x", "FROM, FROM:TO or :TO"),
+                             (f"{self.icr}@30:20", "ends (20 s) before it starts (30 s)"),
+                             (f"{self.icr}@", "gives no window")):
+            code, _, err = run_main("compare", bad, self.cbr)
+            self.assertEqual(code, 2, bad)
+            self.assertIn(message, err)
+
     def test_sweep_bad_panels(self):
         code, _, err = run_main("sweep", self.cbr, self.icr, "--plots", f"{self.tmp}/bad",
                                 "--panels", "0.3")

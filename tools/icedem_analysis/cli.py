@@ -4,11 +4,16 @@
     icedem-analyze sweep RUN1.h5 RUN2.h5 ...       ice-speed sweep (Fig. 13)
     icedem-analyze compare A.h5 B.h5 ...           failure models (Fig. 7, 9)
 
+sweep and compare take a window per run as RUN.h5@FROM, RUN.h5@FROM:TO or
+RUN.h5@:TO (s), over --from/--to: runs whose start-up ends at different times
+are then compared over their steady stages.
+
 Exit codes: 0 success, 1 --expect not met, 2 bad input or usage (one-line
 message), 3 internal error.
 """
 
 import argparse
+import dataclasses
 import json
 import os
 import sys
@@ -85,7 +90,8 @@ def build_parser():
                     help="exit 1 unless the regime is REGIME (ours, ISO's CBR/ICR/FLI, or the "
                          "paper's 'random' / 'self-excited')")
     ps = sub.add_parser("sweep", parents=[common], help="ice-speed sweep summary (paper Fig. 13)")
-    ps.add_argument("files", nargs="+", help="history files of the runs")
+    ps.add_argument("files", nargs="+", metavar="RUN.h5[@FROM[:TO]]",
+                    help="history files of the runs, each with its own window if given")
     ps.add_argument("--panels", metavar="V1,V2,...",
                     help="ice speeds (m/s) of the runs drawn in sweep_interaction.png, the paper's "
                          "Fig. 14 (default: the slowest and the fastest run)")
@@ -94,7 +100,8 @@ def build_parser():
                          "(default: the whole window)")
     pc = sub.add_parser("compare", parents=[common],
                         help="failure-model comparison (paper Fig. 7 and 9)")
-    pc.add_argument("files", nargs="+", help="two or more history files")
+    pc.add_argument("files", nargs="+", metavar="RUN.h5[@FROM[:TO]]",
+                    help="two or more history files, each with its own window if given")
     return parser
 
 
@@ -119,6 +126,37 @@ def settings_from(args):
         peak_prominence_std=args.peak_prominence, peak_distance_s=args.peak_distance,
         moving_fraction=args.moving_threshold, acf_cutoff=args.acf_lowpass,
         c_r=c_r, iso_edition=args.iso_edition)
+
+
+def run_window(arg, settings):
+    """(path, settings) of one sweep/compare argument: RUN.h5, or RUN.h5@FROM,
+    RUN.h5@FROM:TO, RUN.h5@:TO with the window in s replacing --from/--to.
+    An existing file whose name holds '@' is taken as it is."""
+    if os.path.exists(arg) or "@" not in arg:
+        return arg, settings
+    path, spec = arg.rsplit("@", 1)
+    start, _, end = spec.partition(":")
+    bounds = []
+    for text in (start, end):
+        try:
+            bounds.append(float(text) if text.strip() else None)
+        except ValueError:
+            raise InputError(f"{arg}: the window after '@' is FROM, FROM:TO or :TO in seconds "
+                             f"(e.g. {path}@44 or {path}@44:120), got '{spec}'") from None
+    t_from, t_to = bounds
+    if t_from is None and t_to is None:
+        raise InputError(f"{arg}: '@' gives no window; write {path}@FROM, {path}@FROM:TO or "
+                         f"{path}@:TO (seconds), or leave '@' out")
+    if t_from is not None and t_to is not None and t_to <= t_from:
+        raise InputError(f"{arg}: the window ends ({t_to:g} s) before it starts ({t_from:g} s)")
+    return path, dataclasses.replace(settings, t_from=t_from if t_from is not None else
+                                     settings.t_from, t_to=t_to if t_to is not None else
+                                     settings.t_to)
+
+
+def analyze_runs(args_files, settings):
+    """analyze() of each sweep/compare argument with its own window."""
+    return [analyze(*run_window(arg, settings)) for arg in args_files]
 
 
 # ----------------------------------------------------------------- text output
@@ -198,9 +236,10 @@ def _table(headers, rows):
 
 
 def format_sweep(results):
-    headers = ["V (m/s)", "regime", "confidence", "peak max (kN)", "peak mean (kN)", "mean (kN)",
-               "mean disp (mm)", "amplitude (mm)", "f_dom (Hz)", "failures/s", "file"]
-    rows = [[f"{r['ice_speed']:.4g}", r["regime"], r["regime_confidence"], _f(r["peak_load_max"], 1e-3),
+    headers = ["V (m/s)", "window (s)", "regime", "confidence", "peak max (kN)", "peak mean (kN)",
+               "mean (kN)", "mean disp (mm)", "amplitude (mm)", "f_dom (Hz)", "failures/s", "file"]
+    rows = [[f"{r['ice_speed']:.4g}", f"{r['window']['t_start']:.4g}-{r['window']['t_end']:.4g}",
+             r["regime"], r["regime_confidence"], _f(r["peak_load_max"], 1e-3),
              _f(r["peak_load_mean"], 1e-3), _f(r["load_mean"], 1e-3),
              _f(r["mean_displacement"], 1e3), _f(r["amplitude"], 1e3),
              _f(r["dominant_frequency_hz"]), _f(r["bond_failure_rate"]), r["file"]]
@@ -280,7 +319,7 @@ def panel_runs(items, panels):
 def cmd_sweep(args, settings):
     if args.panel_span is not None and args.panel_span <= 0:
         raise InputError(f"--panel-span must be positive, got {args.panel_span:g}")
-    items = sorted((analyze(f, settings) for f in args.files), key=lambda item: item[0]["ice_speed"])
+    items = sorted(analyze_runs(args.files, settings), key=lambda item: item[0]["ice_speed"])
     results = [r for r, _ in items]
     chosen = panel_runs(items, args.panels)
     obj = {"runs": results}
@@ -298,7 +337,7 @@ def cmd_sweep(args, settings):
 def cmd_compare(args, settings):
     if len(args.files) < 2:
         raise InputError("compare needs at least two history files")
-    items = [analyze(f, settings) for f in args.files]
+    items = analyze_runs(args.files, settings)
     results = [r for r, _ in items]
     labels = compare_labels(results)
     obj = {"runs": [dict(r, label=lab) for r, lab in zip(results, labels)]}
