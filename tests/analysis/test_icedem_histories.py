@@ -156,46 +156,60 @@ VALIDATION = os.path.join(syn.REPO, "validation")
 
 class CompliantWindTurbineAt004(unittest.TestCase):
     """validation/cpu_wtfeed_D020_V004.h5: the paper's compliant pile in a fed
-    sheet of 0.20 m elements at 0.04 m/s, 65.6 s (docs/validation.md, "The
+    sheet of 0.20 m elements at 0.04 m/s, 100 s (docs/validation.md, "The
     compliant wind turbine on the CPU"): the start-up cycle, 29 s of load
     building up to 2.7 MN with the pile carried by the ice (few failures),
-    then a drop within 0.1 s and a burst of 2,000 failures, and two smaller
-    cycles after 44 s. The verdict with default options must be
-    intermittent crushing, and say that the cycles it counts (the start-up
-    one; the later drops are small against its 2.7 MN) give no period."""
+    then a drop within 0.1 s and a burst of 2,000 failures; after 44 s,
+    cycles of ~0.9 MN every 14.3 s. With default options the window holds the
+    start-up, whose 2.7 MN range hides all but one of the later drops."""
 
     @classmethod
     def setUpClass(cls):
-        cls.r = analyze(os.path.join(VALIDATION, "cpu_wtfeed_D020_V004.h5"))[0]
+        path = os.path.join(VALIDATION, "cpu_wtfeed_D020_V004.h5")
+        cls.r = analyze(path)[0]
+        cls.steady = analyze(path, Settings(t_from=44.0))[0]
 
-    def test_intermittent_crushing_with_one_cycle(self):
+    def test_default_window_intermittent_crushing(self):
         self.assertEqual(self.r["regime"], regime.ICR)
-        # one cycle in the record: a period is only bounded from below
+        # the start-up drop (29 s) and the one at 62.4 s; two cycles are a minor caveat,
+        # the ice away from the pile after the start-up burst another: low
+        self.assertEqual(self.r["evidence"]["cycles"]["count"], 2)
         self.assertEqual(self.r["regime_confidence"], "low")
-        self.assertEqual(self.r["evidence"]["cycles"]["count"], 1)
 
     def test_the_three_stages_evidence(self):
         c = self.r["evidence"]["cycles"]
-        # the pile moves with the ice through the rise (98 % of it in the record)
-        self.assertGreater(c["moving_with_ice_in_rises"], 0.9)
-        # failures concentrated in the drop (13 x the rate elsewhere; 2 x is the rule)
+        # failures concentrated in the drops (15 x the rate elsewhere; 2 x is the rule)
         self.assertGreater(c["failure_rate_ratio_drops"], 5.0)
-        # a slow rise and a sudden drop (rise/drop 15; 2 is the rule)
+        # a slow rise and a sudden drop (rise/drop 7; 2 is the rule)
         self.assertGreater(c["shape_ratio"], 5.0)
+        self.assertGreater(self.r["evidence"]["carried_by_ice_share"], regime.ICR_MIN_SHARE)
+
+    def test_steady_stage_three_regular_cycles(self):
+        # from 44 s: drops at 62.4, 76.7 and 91.0 s, 14.3 s apart to within 0.05 s
+        # (spacing CV 0.00), 4.0 natural periods: regular cycles, ICR with medium confidence
+        # (its one caveat: the ice on the pile 86 % of the window)
+        r = self.steady
+        c = r["evidence"]["cycles"]
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertEqual(c["count"], 3)
+        self.assertAlmostEqual(c["period_s"], 14.3, delta=0.1)
+        self.assertLess(c["period_cv"], regime.REGULAR_CV)
+        self.assertEqual(r["regime_confidence"], "medium")
+        self.assertGreater(c["failure_rate_ratio_drops"], 10.0)   # 38 x
 
 
 class CompliantWindTurbineAfterStartUp(unittest.TestCase):
-    """The same history from 44 s, after the start-up cycle: a rise to 1.1 MN
-    (low-passed) from 51 to 62.4 s with the pile following the ice, then a
-    drop and a failure burst. Its ringing (+-0.01-0.02 m/s at V = 0.04 m/s)
-    keeps |v_rel| as sampled below 0.1 V only 17.6 % of the window; the
-    verdict was indeterminate until the ICR rule read the running median over
-    a natural period."""
+    """The same history over 44-65.6 s, the first cycle after the start-up: a
+    rise to 1.1 MN (low-passed) from 51 to 62.4 s with the pile following the
+    ice, then a drop and a failure burst. Its ringing (+-0.01-0.02 m/s at
+    V = 0.04 m/s) keeps |v_rel| as sampled below 0.1 V only 17.6 % of the
+    window; the verdict was indeterminate until the ICR rule read the running
+    median over a natural period."""
 
     @classmethod
     def setUpClass(cls):
         cls.r = analyze(os.path.join(VALIDATION, "cpu_wtfeed_D020_V004.h5"),
-                        Settings(t_from=44.0))[0]
+                        Settings(t_from=44.0, t_to=65.62))[0]
 
     def test_intermittent_crushing(self):
         self.assertEqual(self.r["regime"], regime.ICR)
