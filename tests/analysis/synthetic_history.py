@@ -97,7 +97,8 @@ def _poisson(rng, rate):
 
 
 def intermittent_crushing(path, period=4.0, f_n=1.0, speed=0.04, loading=0.85,
-                          duration=60.0, seed=1, contact=CONTACT, ringing=0.0, **attrs):
+                          duration=60.0, seed=1, contact=CONTACT, ringing=0.0, startup=1.0,
+                          **attrs):
     """Saw-tooth load of `period` (well below f_n in frequency): for the
     first `loading` share of each cycle the pile moves with the ice
     (pile_vx = V plus 1 % noise, so relative velocity ~ 0) and the load grows
@@ -105,18 +106,24 @@ def intermittent_crushing(path, period=4.0, f_n=1.0, speed=0.04, loading=0.85,
     springs back. Failures burst during the drop (paper, Fig. 15). The first
     cycle starts at `contact`. `ringing`: the carried pile also rings at f_n
     with this velocity amplitude in units of V, restarted at each cycle, as
-    the wind turbine's does (docs/validation.md)."""
+    the wind turbine's does (docs/validation.md). `startup`: the first cycle
+    lasts this many periods, the ice carrying the pile as long before it
+    fails, so its load peak is that many times the later ones (the fresh
+    edge of a simulated sheet, docs/analysis.md section 1)."""
     rng = np.random.default_rng(seed)
     t = _time(duration)
     k = stiffness(f_n)
-    s = np.mod(t - contact, period) / period
-    rise = speed * loading * period                         # displacement gained per cycle
+    first = startup * period
+    after = t - contact >= first
+    cycle = np.where(after, period, first)                  # length of the cycle at t
+    s = np.where(after, np.mod(t - contact - first, period) / period, (t - contact) / first)
+    rise = speed * loading * cycle                          # displacement gained per cycle
     load_phase = s < loading
-    x = np.where(load_phase, speed * s * period, rise * (1.0 - (s - loading) / (1.0 - loading)))
+    x = np.where(load_phase, speed * s * cycle, rise * (1.0 - (s - loading) / (1.0 - loading)))
     vx = np.where(load_phase, speed + 0.01 * speed * rng.standard_normal(t.size),
-                  -rise / ((1.0 - loading) * period))
+                  -rise / ((1.0 - loading) * cycle))
     if ringing:
-        phase = 2.0 * np.pi * f_n * s * period
+        phase = 2.0 * np.pi * f_n * s * cycle
         vx = vx + np.where(load_phase, ringing * speed * np.sin(phase), 0.0)
         x = x + np.where(load_phase, ringing * speed / (2.0 * np.pi * f_n) * (1.0 - np.cos(phase)),
                          0.0)

@@ -160,8 +160,9 @@ class CompliantWindTurbineAt004(unittest.TestCase):
     compliant wind turbine on the CPU"): the start-up cycle, 29 s of load
     building up to 2.7 MN with the pile carried by the ice (few failures),
     then a drop within 0.1 s and a burst of 2,000 failures; after 44 s,
-    cycles of ~0.9 MN every 14.3 s. With default options the window holds the
-    start-up, whose 2.7 MN range hides all but one of the later drops."""
+    cycles of ~0.9 MN every 14.3 s. With default options the window starts
+    after the start-up failure: when it held the start-up, its 2.7 MN range
+    hid all but one of the later drops (2 cycles, low confidence)."""
 
     @classmethod
     def setUpClass(cls):
@@ -169,19 +170,28 @@ class CompliantWindTurbineAt004(unittest.TestCase):
         cls.r = analyze(path)[0]
         cls.steady = analyze(path, Settings(t_from=44.0))[0]
 
+    def test_default_window_after_the_start_up_failure(self):
+        w = self.r["window"]
+        # the low-passed start-up load peaks at 29.03 s (2.83 MN), 2.4 x anything after
+        self.assertAlmostEqual(w["t_startup_peak"], 29.0, delta=0.1)
+        self.assertGreater(w["startup_standout"], 2.0)
+        # its drop plus 3 natural periods of settling (10.6 s)
+        self.assertAlmostEqual(w["t_start"], w["t_startup_drop"] + 3 / 0.282, delta=0.01)
+
     def test_default_window_intermittent_crushing(self):
+        # the three drops at 62.4, 76.7 and 91.0 s, 14.3 s apart
+        c = self.r["evidence"]["cycles"]
         self.assertEqual(self.r["regime"], regime.ICR)
-        # the start-up drop (29 s) and the one at 62.4 s; two cycles are a minor caveat,
-        # the ice away from the pile after the start-up burst another: low
-        self.assertEqual(self.r["evidence"]["cycles"]["count"], 2)
-        self.assertEqual(self.r["regime_confidence"], "low")
+        self.assertEqual(c["count"], 3)
+        self.assertAlmostEqual(c["period_s"], 14.3, delta=0.1)
+        self.assertLess(c["period_cv"], regime.REGULAR_CV)
 
     def test_the_three_stages_evidence(self):
         c = self.r["evidence"]["cycles"]
-        # failures concentrated in the drops (15 x the rate elsewhere; 2 x is the rule)
-        self.assertGreater(c["failure_rate_ratio_drops"], 5.0)
-        # a slow rise and a sudden drop (rise/drop 7; 2 is the rule)
-        self.assertGreater(c["shape_ratio"], 5.0)
+        # failures concentrated in the drops (40 x the rate elsewhere; 2 x is the rule)
+        self.assertGreater(c["failure_rate_ratio_drops"], 10.0)
+        # a slow rise and a sudden drop (rise/drop 3.8; 2 is the rule)
+        self.assertGreater(c["shape_ratio"], 3.0)
         self.assertGreater(self.r["evidence"]["carried_by_ice_share"], regime.ICR_MIN_SHARE)
 
     def test_steady_stage_three_regular_cycles(self):

@@ -7,6 +7,7 @@ import shutil
 import tempfile
 import unittest
 
+import h5py
 import numpy as np
 
 import synthetic_history as syn
@@ -241,6 +242,84 @@ class ShortRecordsOfASlowPile(_Files):
         self.assertAlmostEqual(r["window"]["t_start"], syn.CONTACT, delta=syn.DT)
         self.assertIn("start-up", r["window"]["shortened"])
         self.assertTrue(any("start-up" in c for c in r["regime_caveats"]))
+
+
+class StartUpFailure(_Files):
+    """A fresh, straight ice edge fails first at a load well above any later
+    one (the wind turbine: 2.7 MN, then at most 0.5-1.2 MN). The paper's
+    cycle (8.5 s, 85 % loading with the pile carried) on the wind turbine's
+    pile, contact at 3 s, the first cycle 3 periods long: its load
+    (1e5 + k V 0.85 t) peaks at 3 + 0.85 x 25.5 = 24.7 s at 372 kN, the
+    later cycles at 191 kN (1.95 x less), every 8.5 s from 35.7 s."""
+
+    PERIOD, FIRST = 8.5, 3.0
+
+    def record(self, name, duration, startup):
+        return syn.intermittent_crushing(f"{self.tmp}/{name}.h5", period=self.PERIOD, f_n=F_N_WT,
+                                         duration=duration, contact=3.0, startup=startup)
+
+    def test_the_window_starts_after_it(self):
+        r, _ = analyze(self.record("startup90", 90.0, self.FIRST))
+        w = r["window"]
+        # the zero-phase low-pass at 2 f_n rounds the saw-tooth's corner over ~0.3 s
+        self.assertAlmostEqual(w["t_startup_peak"], 3.0 + 0.85 * 25.5, delta=0.5)
+        # the drop lasts 0.15 x 25.5 = 3.8 s; the low-passed load is down to 20 % of
+        # the way from its floor within it
+        self.assertGreater(w["t_startup_drop"], w["t_startup_peak"])
+        self.assertLess(w["t_startup_drop"], 3.0 + 25.5)
+        # rest 61 s >= 2 x 21.7 s of loading after the settling of 3 periods: settled
+        self.assertAlmostEqual(w["t_start"], w["t_startup_drop"] + 3.0 / F_N_WT, delta=syn.DT)
+        self.assertIn("after the start-up failure", w["rule"])
+        self.assertGreater(w["startup_standout"], 1.5)
+        # the regular cycles then decide, the start-up's load is not in the statistics:
+        # peaks at 44.2, 52.7, ..., 86.7 s, 6 of them, 8.5 s apart
+        c = r["evidence"]["cycles"]
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertEqual(c["count"], 6)
+        self.assertAlmostEqual(c["period_s"], self.PERIOD, delta=0.1)
+        self.assertLess(r["load_max"], w["startup_peak"])
+
+    def test_a_cycle_a_little_higher_is_not_skipped(self):
+        # a first cycle 1.3 periods long peaks at 1e5 + 1.3 x 90.7 kN = 218 kN, 1.14 x the
+        # later ones: cycles of intermittent crushing differ as much, the rule needs 1.5 x;
+        # the usual start (3 natural periods after contact)
+        r, _ = analyze(self.record("regular90", 90.0, 1.3))
+        self.assertIsNone(r["window"]["t_startup_peak"])
+        self.assertNotIn("start-up failure", r["window"]["rule"])
+        self.assertAlmostEqual(r["window"]["t_start"], 3.0 + 3.0 / F_N_WT, delta=syn.DT)
+
+    def test_kept_where_the_rest_is_too_short(self):
+        # 50 s: 22 s after the drop, fewer than twice the 21.7 s of loading: were the first
+        # cycle a regular one, the rest could not hold two of it; the window keeps it
+        r, _ = analyze(self.record("startup50", 50.0, self.FIRST))
+        self.assertIsNone(r["window"]["t_startup_peak"])
+        self.assertLess(r["window"]["t_start"], 3.0 + 0.85 * 25.5)
+
+    def test_no_settling_where_it_does_not_fit(self):
+        # 75 s: 47 s after the drop (>= 43.4 s) but 36 s after the settling: the window
+        # starts at the drop, and says the spring-back is in it
+        r, _ = analyze(self.record("startup75", 75.0, self.FIRST))
+        w = r["window"]
+        self.assertAlmostEqual(w["t_start"], w["t_startup_drop"], delta=syn.DT)
+        self.assertIn("no settling", w["rule"])
+
+    def test_kept_where_the_ice_then_leaves_the_pile(self):
+        # the first failure, then the sheet no longer bears on the pile: no steady stage to
+        # skip to; the one failure is the record (the stiff strip, test_icedem_histories)
+        path = self.record("leaves90", 90.0, self.FIRST)
+        with h5py.File(path, "r+") as f:
+            g = f["history"]
+            after = g["time"][:] > 3.0 + 25.5
+            for name in ("pile_contacts", "force_x"):
+                values = g[name][:]
+                values[after] = 0
+                g[name][...] = values
+        r, _ = analyze(path)
+        self.assertIsNone(r["window"]["t_startup_peak"])
+
+    def test_explicit_window_is_kept(self):
+        r, _ = analyze(self.record("startup90b", 90.0, self.FIRST), Settings(t_from=5.0))
+        self.assertAlmostEqual(r["window"]["t_start"], 5.0, delta=syn.DT)
 
 
 if __name__ == "__main__":

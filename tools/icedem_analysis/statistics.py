@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import ndimage, signal
 
+from . import startup
 from .errors import InputError
 
 #: the ice speed has "reached its target" at this fraction of it (end of ramp)
@@ -123,6 +124,36 @@ def _periods(hist, duration):
     return duration * f_n if (not hist.fixed and f_n > 0) else None
 
 
+def _after_startup_failure(hist, t_start, t_end, rule, events):
+    """(t_start, rule) moved past the start-up failure of a compliant pile
+    (startup.py) where the record leaves room for a steady stage after it:
+    its drop plus the settling time, or the drop itself where the settling
+    would leave too little (the spring-back is then in the window). The
+    failure's times go into events either way (None: none found)."""
+    events.update(t_startup_peak=None, startup_peak=None, t_startup_drop=None,
+                  startup_standout=None)
+    f_n = hist.attrs["pile_natural_frequency_hz"]
+    if hist.fixed or f_n <= 0 or events.get("t_contact") is None:
+        return t_start, rule
+    t = hist.time
+    i_contact = int(np.searchsorted(t, events["t_contact"] - 1e-9 * hist.dt, side="left"))
+    _, i_end = _indices(hist, t_end, t_end)
+    min_rest = MIN_WINDOW_PERIODS / f_n
+    failure = startup.find_startup_failure(hist, i_contact, i_end, f_n, min_rest)
+    if failure is None or failure.t_drop <= t_start:
+        return t_start, rule
+    events.update(t_startup_peak=failure.t_peak, startup_peak=failure.peak,
+                  t_startup_drop=failure.t_drop, startup_standout=failure.standout)
+    needed = max(startup.REST_FACTOR * failure.loading_s, min_rest)
+    settle = events["t_settle"]
+    what = (f"automatic: after the start-up failure (low-passed load {failure.peak / 1e3:.4g} kN "
+            f"at {failure.t_peak:.3f} s, {failure.standout:.2g} x any later load, dropped at "
+            f"{failure.t_drop:.3f} s)")
+    if t_end - (failure.t_drop + settle) >= needed:
+        return failure.t_drop + settle, f"{what} + settling {settle:.3f} s"
+    return failure.t_drop, f"{what}, no settling (the record is too short for it)"
+
+
 def analysis_window(hist, t_from=None, t_to=None, settle=None):
     """The window the statistics are taken over: [--from or automatic start,
     --to or end of record]. The automatic start falls back, in this order:
@@ -183,6 +214,12 @@ def analysis_window(hist, t_from=None, t_to=None, settle=None):
                     t_start = events["t_ramp"]
                     rule = (f"automatic: contact only near the end of the record, from the ramp end "
                             f"{t_start:.3f} s")
+        if t_start < t_end:
+            moved, rule = _after_startup_failure(hist, t_start, t_end, rule, events)
+            if moved > t_start and shortened is not None:
+                shortened = ("the pile's spring-back after the start-up failure: the record "
+                             "leaves no room to settle after its drop")
+            t_start = moved
     else:
         t_start = float(t_from)
         rule = "--from"
