@@ -169,6 +169,33 @@ class Plots(_Runs):
         self.assertEqual([r["label"] for r in obj["runs"]], ["mohr_coulomb", "hybrid"])
         self.assertPngs(obj["plots"])
 
+    def test_compare_share_above_the_load_floor(self):
+        # the share of the window's samples above the floor, counted here from the file
+        import h5py
+        import numpy as np
+        with h5py.File(self.cbr, "r") as f:
+            t, force = f["history/time"][:], f["history/force_x"][:]
+        for floor_kn in ("20", "500"):
+            code, out, err = run_main("compare", self.icr, self.cbr, "--json",
+                                      "--load-floor", floor_kn)
+            self.assertEqual(code, 0, err)
+            r = json.loads(out)["runs"][1]
+            w = r["window"]
+            inside = (t >= w["t_start"] - 1e-9) & (t <= w["t_end"] + 1e-9)
+            self.assertEqual(r["load_floor"], float(floor_kn) * 1e3)
+            self.assertAlmostEqual(r["load_above_floor_share"],
+                                   float(np.mean(force[inside] > float(floor_kn) * 1e3)),
+                                   places=12)
+        # the synthetic CBR load (mean 5e5 N) is above 20 kN throughout and near 500 kN
+        # half of the time: the two floors must give different shares
+        code, out, _ = run_main("compare", self.icr, self.cbr, "--load-floor", "20")
+        self.assertIn("above 20 kN %", out.splitlines()[0])
+
+    def test_negative_load_floor_is_an_error(self):
+        code, _, err = run_main("compare", self.icr, self.cbr, "--load-floor", "-1")
+        self.assertEqual(code, 2)
+        self.assertIn("--load-floor", err)
+
 
 if __name__ == "__main__":
     unittest.main()

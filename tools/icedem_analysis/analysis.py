@@ -32,6 +32,7 @@ class Settings:
     welch: spectra.WelchOptions = field(default_factory=spectra.WelchOptions)
     peak_prominence_std: float = statistics.PEAK_PROMINENCE_STD
     peak_distance_s: float = statistics.PEAK_DISTANCE_S
+    load_floor: float = statistics.LOAD_FLOOR_N     # N
     moving_fraction: float = regime.MOVING_WITH_ICE_FRACTION
     acf_cutoff: float = None       # Hz; None = automatic, 0 = off
     c_r: float = iso19906.C_R_ARCTIC   # Pa; None = attribute ice_compressive_strength
@@ -98,7 +99,8 @@ def _analyze(hist, s):
     f_dom = spectra.dominant_frequency(dominant_psd)
     segment_periods = force_psd.segment_duration * f_n if not fixed else None
 
-    loads = statistics.load_statistics(force, fs, s.peak_prominence_std, s.peak_distance_s)
+    loads = statistics.load_statistics(force, fs, s.peak_prominence_std, s.peak_distance_s,
+                                       s.load_floor)
     displacement = statistics.displacement_statistics(disp)
     rate = statistics.failure_rate(hist, window)
     share = statistics.moving_with_ice_share(v_rel, a["ice_speed"], s.moving_fraction)
@@ -178,6 +180,8 @@ def _analyze(hist, s):
                       "prominence_std": s.peak_prominence_std,
                       "distance_s": loads["peak_distance_s"]},
         "load_gap_share": loads["load_gap_share"],
+        "load_floor": loads["load_floor_N"],
+        "load_above_floor_share": loads["load_above_floor_share"],
         "mean_displacement": displacement["mean_displacement"],
         "amplitude": displacement["amplitude"],
         "amplitude_definition": AMPLITUDE_DEFINITION,

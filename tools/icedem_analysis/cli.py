@@ -59,6 +59,9 @@ def _common_options():
                    metavar="X", help="peak prominence in standard deviations of the load (default 1)")
     a.add_argument("--peak-distance", type=float, default=statistics.PEAK_DISTANCE_S, metavar="S",
                    help="minimum time between load peaks, s (default 0.1)")
+    a.add_argument("--load-floor", type=float, default=statistics.LOAD_FLOOR_N / 1e3, metavar="KN",
+                   help="report the share of the window with the load above KN kN (default 20: "
+                        "the Bohai field record's floor, paper Fig. 6)")
     a.add_argument("--moving-threshold", type=float, default=regime.MOVING_WITH_ICE_FRACTION,
                    metavar="FRAC", help="|relative velocity| below FRAC * ice speed counts as moving "
                    "with the ice (default 0.1)")
@@ -116,7 +119,7 @@ def settings_from(args):
         if not 0 < c_r <= 100:
             raise InputError(f"--cr is in MPa (e.g. 2.8 Arctic, 1.8 Baltic), got {args.cr}")
         c_r *= 1e6
-    for name in ("moving_threshold", "peak_distance"):
+    for name in ("moving_threshold", "peak_distance", "load_floor"):
         if getattr(args, name) < 0:
             raise InputError(f"--{name.replace('_', '-')} must not be negative")
     return Settings(
@@ -124,6 +127,7 @@ def settings_from(args):
         welch=WelchOptions(segments=args.segments, overlap=args.overlap, window=args.window,
                            nperseg=args.nperseg, nfft=args.nfft, detrend=args.detrend),
         peak_prominence_std=args.peak_prominence, peak_distance_s=args.peak_distance,
+        load_floor=args.load_floor * 1e3,
         moving_fraction=args.moving_threshold, acf_cutoff=args.acf_lowpass,
         c_r=c_r, iso_edition=args.iso_edition)
 
@@ -190,7 +194,8 @@ def format_text(r):
         f"analysis window   {w['t_start']:.3f} .. {w['t_end']:.3f} s ({w['duration']:.3f} s, "
         f"{w['samples']} samples); {w['rule']}",
         f"ice load x        max {_kn(r['load_max'])}, mean {_kn(r['load_mean'])} "
-        f"(std {_kn(r['load_std'])}); no-load time {r['load_gap_share'] * 100:.1f} %",
+        f"(std {_kn(r['load_std'])}); no-load time {r['load_gap_share'] * 100:.1f} %, above "
+        f"{_kn(r['load_floor'])} {r['load_above_floor_share'] * 100:.1f} %",
         f"load peaks        {r['peak_count']} peaks: max {_kn(r['peak_load_max'])}, mean "
         f"{_kn(r['peak_load_mean'])} (find_peaks: prominence >= {rule['prominence_std']:g} std = "
         f"{_kn(rule['prominence_N'])}, distance >= {rule['distance_s']:g} s)",
@@ -248,11 +253,13 @@ def format_sweep(results):
 
 
 def format_compare(results, labels):
+    floor = f"above {results[0]['load_floor'] / 1e3:g} kN %" if results else "above floor %"
     headers = ["run", "peak max (kN)", "peak mean (kN)", "mean (kN)", "std (kN)",
-               "no-load %", "PSD peak (Hz)", "regime", "file"]
+               "no-load %", floor, "PSD peak (Hz)", "regime", "file"]
     rows = [[lab, _f(r["peak_load_max"], 1e-3), _f(r["peak_load_mean"], 1e-3),
              _f(r["load_mean"], 1e-3), _f(r["load_std"], 1e-3),
-             f"{r['load_gap_share'] * 100:.1f}", _f(r["psd"]["peak_frequency_hz"]),
+             f"{r['load_gap_share'] * 100:.1f}", f"{r['load_above_floor_share'] * 100:.1f}",
+             _f(r["psd"]["peak_frequency_hz"]),
              r["regime"], r["file"]] for r, lab in zip(results, labels)]
     return _table(headers, rows)
 

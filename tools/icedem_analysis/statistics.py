@@ -39,6 +39,10 @@ PEAK_PROMINENCE_STD = 1.0
 PEAK_DISTANCE_S = 0.1
 #: load below this fraction of the mean load counts as "no load" (contact gap)
 GAP_FRACTION = 0.01
+#: default load floor, N: the Bohai field record's load stays above ~20 kN
+#: once the ice crushes against the leg (the paper's Fig. 6), the level its
+#: hybrid runs are judged by; the share of the window above it is reported
+LOAD_FLOOR_N = 20.0e3
 
 
 @dataclass
@@ -242,10 +246,11 @@ def analysis_window(hist, t_from=None, t_to=None, settle=None):
                   automatic=automatic, rule=rule, events=events, shortened=shortened)
 
 
-def load_statistics(force, fs, prominence_std=PEAK_PROMINENCE_STD, distance_s=PEAK_DISTANCE_S):
+def load_statistics(force, fs, prominence_std=PEAK_PROMINENCE_STD, distance_s=PEAK_DISTANCE_S,
+                    floor=LOAD_FLOOR_N):
     """Ice load statistics. Load peaks: scipy.signal.find_peaks with
     prominence >= prominence_std * std(force) and distance >= distance_s
-    (at least one sample)."""
+    (at least one sample); the share of samples with force > floor (N)."""
     force = np.asarray(force, dtype=float)
     sigma = float(force.std())
     prominence = prominence_std * sigma
@@ -266,6 +271,8 @@ def load_statistics(force, fs, prominence_std=PEAK_PROMINENCE_STD, distance_s=PE
         "peak_distance_s": distance / fs,
         "peak_indices": peaks,
         "load_gap_share": float(np.mean(force <= gap_level)),
+        "load_floor_N": float(floor),
+        "load_above_floor_share": float(np.mean(force > floor)),
     }
 
 
