@@ -282,10 +282,15 @@ const KeyDesc kKeys[] = {
    "staging works with any MPI", ICEDEM_FIELD(run.cuda_aware_mpi)},
   {"run", "max_speed_factor", Rule::Positive, "a ratio", "",
    "guard: the run stops (exit 1) when an element moves faster than this times ice.speed (at "
-   "least 0.01 m/s), or "
-   "any state is not finite (a numerical instability)",
-   "an instability grows without bound; debris is far slower: physics.md 2",
+   "least 0.01 m/s) and than run.max_speed_floor, or any state is not finite (a numerical "
+   "instability)",
+   "an instability grows without bound: physics.md 2.1",
    ICEDEM_FIELD(run.max_speed_factor)},
+  {"run", "max_speed_floor", Rule::Any, "a speed", "m/s",
+   "guard: the lowest speed limit, whatever ice.speed; negative: 0.4 sqrt(E / rho), the speed "
+   "of an element released from a contact overlap of a quarter of its diameter; 0: none",
+   "squeezed fragments reach tens of m/s at any drift speed: physics.md 2.1",
+   ICEDEM_FIELD(run.max_speed_floor)},
 };
 // clang-format on
 #undef ICEDEM_FIELD

@@ -234,6 +234,25 @@ ModelParameters deriveModel(const Config& c) {
   p.cutoff = 2.0 * r + p.skin;
 
   derivePile(c, p);
+
+  // Run-time guard (physics.md 2.1). The drift speed sets the sheet's motion,
+  // but not the speed of a fragment squeezed out of the crushing zone: that is
+  // set by the contact force it carried, and a slow sheet fails at a higher
+  // load (the wind turbine at 0.04 m/s: 42 m/s at its first failure, where
+  // 1000 V is 40 m/s; docs/validation.md). So the limit has a floor: an
+  // element released from a contact overlap delta leaves at most at
+  // delta omega, omega = sqrt(pi E r / m) = sqrt(3) c / D (the pile contact,
+  // Kn = pi E r; two elements, kn = pi E r / 2 on m / 2, the same), c =
+  // sqrt(E / rho); 0.4 c is an overlap of a quarter of the diameter, which no
+  // contact of the crushing zone reaches, while an instability passes it
+  // within steps.
+  constexpr double kFloorWaveSpeedFraction = 0.4;
+  constexpr double kMinReferenceSpeed = 0.01;  // a sheet at rest (a test) may settle
+  p.guard_speed_floor = c.run.max_speed_floor >= 0.0
+                            ? c.run.max_speed_floor
+                            : kFloorWaveSpeedFraction * std::sqrt(p.youngs_modulus / ice.density);
+  p.guard_speed_limit = std::max(c.run.max_speed_factor * std::max(ice.speed, kMinReferenceSpeed),
+                                 p.guard_speed_floor);
   return p;
 }
 

@@ -468,11 +468,8 @@ void Simulation::syncPile() const {
 }
 
 void Simulation::checkGuard(bool timed) {
-  // Relative to the drift speed, which sets the speeds of crushing; not
-  // below 1 cm/s of it, so a sheet at rest (a test) may settle.
-  constexpr double kMinReferenceSpeed = 0.01;
-  const double limit =
-      m_config.run.max_speed_factor * std::max(m_config.ice.speed, kMinReferenceSpeed);
+  // max(factor x drift speed, floor): model_parameters.cpp says why.
+  const double limit = m_model.guard_speed_limit;
   double mine = 0.0, worst2 = 0.0;
   {
     ScopedTimer timer(timed ? &m_timers.compute : nullptr);
@@ -500,7 +497,9 @@ void Simulation::checkGuard(bool timed) {
   os << "step " << m_step << " (t = " << time() << " s): element " << gid;
   if (std::isfinite(worst2))
     os << " moves at " << std::sqrt(worst2)
-       << " m/s, above run.max_speed_factor x ice.speed (at least 0.01 m/s) = " << limit << " m/s";
+       << " m/s, above max(run.max_speed_factor x ice.speed (at least 0.01 m/s), "
+          "run.max_speed_floor "
+       << m_model.guard_speed_floor << " m/s) = " << limit << " m/s";
   else
     os << " has a non-finite velocity";
   os << ": the integration is unstable. Reduce time.dt or time.stability_safety (icedem info "

@@ -131,6 +131,7 @@ struct RunConfig {
   BackendKind backend = BackendKind::Cpu;  ///< run.backend "cpu" | "cuda"
   bool cuda_aware_mpi = false;       ///< run.cuda_aware_mpi: ghost refresh from device buffers
   double max_speed_factor = 1000.0;  ///< run.max_speed_factor: guard, x ice.speed
+  double max_speed_floor = -1.0;     ///< run.max_speed_floor [m/s]; < 0: 0.4 sqrt(E / rho)
 };
 
 struct Config {

@@ -54,6 +54,8 @@ struct ModelParameters {
   bool pile_fixed = true;
   OscillatorDof pile_x{}, pile_y{}, pile_rot{};
   double pile_natural_frequency_hz = 0;  ///< from k and m, 0 for a fixed pile
+  double guard_speed_floor = 0;          ///< the guard's lowest limit [m/s] (physics.md 2.1)
+  double guard_speed_limit = 0;          ///< the guard's limit at the case's ice.speed [m/s]
 };
 
 /// Derives and validates; throws ConfigError.

@@ -389,6 +389,8 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
     j["zeta_top_mode"] = m.stability.zeta_top;
     j["contact_damping_ratio"] = m.damping_ratio;
     j["bond_damping_ratio"] = m.bond_damping_ratio;
+    j["guard_speed_limit"] = m.guard_speed_limit;
+    j["guard_speed_floor"] = m.guard_speed_floor;
     j["lattice_thickness"] = m.lattice_thickness;
     j["mass_thickness"] = m.mass_thickness;
     j["stack_thickness"] = m.stack_thickness;
@@ -424,6 +426,10 @@ int commandInfo(const CommandOptions& o, const Communicator& comm) {
         "damping              contacts zeta_n %.3f (restitution %g as measured), bonds zeta "
         "%.3f (bond.damping_ratio)\n",
         m.damping_ratio, c.ice.restitution, m.bond_damping_ratio);
+    std::printf(
+        "speed guard          an element faster than %.4g m/s stops the run: max(%g x ice.speed, "
+        "run.max_speed_floor %.4g m/s) (physics.md 2.1)\n",
+        m.guard_speed_limit, c.run.max_speed_factor, m.guard_speed_floor);
     std::printf(
         "ice thickness        %g m asked: %d layers, lattice thickness %.4g m (mass-equivalent "
         "%.4g m, stack height %.4g m)\n",

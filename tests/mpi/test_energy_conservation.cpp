@@ -73,7 +73,7 @@ TEST(EnergyConservation, UndampedBondedBlockDoesNotDrift) {
   c.water.drag_moment = 0.0;
   c.water.gravity = 1e-9;         // buoyancy and weight ~1e-10 N: no potential to track
   c.ice.speed = 1e-12;            // the boundary rows stay put (their x is prescribed)
-  c.run.max_speed_factor = 1e12;  // the guard relative to that speed: 1 m/s
+  c.run.max_speed_factor = 1e12;  // the guard off: x max(V, 0.01 m/s) = 1e10 m/s
   c.pile.gap = 5.0;               // far away
   // An eighth of the undamped critical step, omega_max dt = 0.25. The
   // contacts make the forces non-smooth (a kink where an overlap opens), and

@@ -5,7 +5,8 @@
 # run-time guard stops a run with one line and exit 1, keeping its history.
 #
 # Quiet means: no bond of strength 1e12 Pa fails and no element ever moves
-# faster than 2 m/s (the guard at run.max_speed_factor 10 x 0.2 m/s, checked
+# faster than 2 m/s (the guard at run.max_speed_factor 10 x 0.2 m/s with no
+# floor, run.max_speed_floor = 0, checked
 # at every 1 ms sample and every rebuild, stops the run otherwise). The
 # compressed block's elements move at the drift speed, 0.2 m/s, plus the
 # elastic waves of the contact (~1 mm/s): 2 m/s is a factor 10 above the
@@ -30,7 +31,8 @@ PY
 run() {  # $1: name, then --set arguments
   local name="$1"; shift
   echo "$name"
-  "$icedem" run "$case_file" --out "$out/$name" --quiet --set run.max_speed_factor=10 "$@" \
+  "$icedem" run "$case_file" --out "$out/$name" --quiet --set run.max_speed_factor=10 \
+    --set run.max_speed_floor=0 "$@" \
     2> "$out/$name.err" || { cat "$out/$name.err"; echo "FAILED: $name exited non-zero"; exit 1; }
   check_quiet "$out/$name"
 }
@@ -44,13 +46,14 @@ run "pile_restitution_0.01" --set pile.restitution=0.01
 echo "guard"
 set +e
 mpirun --allow-run-as-root --oversubscribe --bind-to none -np 2 "$icedem" run "$case_file" \
-  --out "$out/guard" --quiet --set run.max_speed_factor=0.5 > "$out/guard.out" 2> "$out/guard.err"
+  --out "$out/guard" --quiet --set run.max_speed_factor=0.5 --set run.max_speed_floor=0 \
+  > "$out/guard.out" 2> "$out/guard.err"
 code=$?
 set -e
 lines=$(grep -c "icedem: error:" "$out/guard.err" || true)
 [ "$code" = 1 ] || { cat "$out/guard.err"; echo "FAILED: guard exit code $code, expected 1"; exit 1; }
 [ "$lines" = 1 ] || { cat "$out/guard.err"; echo "FAILED: $lines error lines, expected 1"; exit 1; }
-grep -q "moves at .* m/s, above run.max_speed_factor x ice.speed (at least 0.01 m/s) = 0.1 m/s" "$out/guard.err" ||
+grep -q "moves at .* m/s, above max(run.max_speed_factor x ice.speed (at least 0.01 m/s), run.max_speed_floor 0 m/s) = 0.1 m/s" "$out/guard.err" ||
   { cat "$out/guard.err"; echo "FAILED: the guard's message"; exit 1; }
 if grep -qi "segmentation\|signal 11\|MPI_ABORT\|bad_alloc" "$out/guard.err"; then
   cat "$out/guard.err"; echo "FAILED: not a clean stop"; exit 1

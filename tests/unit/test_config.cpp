@@ -156,7 +156,7 @@ TEST(Config, ShippedInputsRoundTrip) {
 
 TEST(Config, TomlStringWritesEveryKeyWith17Digits) {
   const std::vector<std::string> keys = allKeys();
-  EXPECT_EQ(keys.size(), 69u);  // the fields of config.hpp
+  EXPECT_EQ(keys.size(), 70u);  // the fields of config.hpp
   Config c;
   c.ice.speed = 0.1;
   EXPECT_TRUE(contains(toTomlString(c), "speed = 0.10000000000000001"));

@@ -59,6 +59,29 @@ TEST(ModelParameters, BohaiElementsAndModulus) {
   EXPECT_DOUBLE_EQ(p.youngs_modulus, 2.0 * 1.72e7 / (M_PI * r));
 }
 
+TEST(ModelParameters, SpeedGuardHasAFloorTiedToTheWaveSpeed) {
+  // physics.md 2.1: limit = max(factor x max(V, 0.01 m/s), floor), floor = 0.4 sqrt(E / rho)
+  // unless run.max_speed_floor >= 0 is given. Bohai ice: E = 4.888e8 Pa, rho = 920 kg/m^3.
+  const ModelParameters p = deriveModel(input("bohai_hybrid"));
+  const double c = std::sqrt(p.youngs_modulus / 920.0);
+  EXPECT_DOUBLE_EQ(p.guard_speed_floor, 0.4 * c);
+  EXPECT_NEAR(p.guard_speed_floor, 291.6, 0.1);
+  EXPECT_DOUBLE_EQ(p.guard_speed_limit, p.guard_speed_floor);  // 1000 x 0.2 m/s = 200 m/s below it
+  // The floor is the speed of an element leaving the pile contact from an overlap of a
+  // quarter of its diameter: delta = v / omega, omega = sqrt(Kn / m) of the law itself.
+  const double omega = std::sqrt(p.pile_contact.kn / p.mass);
+  EXPECT_NEAR(p.guard_speed_floor / omega / (2.0 * p.radius), 0.4 / std::sqrt(3.0), 1e-12);
+  // A fast sheet keeps the drift-relative limit; an explicit floor replaces the derived one.
+  EXPECT_DOUBLE_EQ(deriveModel(input("bohai_hybrid", {"ice.speed=1.0"})).guard_speed_limit, 1000.0);
+  const ModelParameters off =
+      deriveModel(input("bohai_hybrid", {"ice.speed=0.04", "run.max_speed_floor=0"}));
+  EXPECT_DOUBLE_EQ(off.guard_speed_floor, 0.0);
+  EXPECT_DOUBLE_EQ(off.guard_speed_limit, 40.0);
+  EXPECT_DOUBLE_EQ(deriveModel(input("bohai_hybrid", {"ice.speed=0.04", "run.max_speed_floor=150"}))
+                       .guard_speed_limit,
+                   150.0);
+}
+
 TEST(ModelParameters, BohaiContactLaws) {
   const ModelParameters p = deriveModel(input("bohai_hybrid"));
   // Kn recovers the given kn; Ks = 0.1 Kn = Table 1's ks.
