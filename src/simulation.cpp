@@ -479,6 +479,7 @@ void Simulation::checkGuard(bool timed) {
     ScopedTimer timer(timed ? &m_timers.comm : nullptr);
     worst2 = m_comm.maxAll(mine);
   }
+  m_max_speed = std::sqrt(worst2);  // every rank the same: a max reduction is exact
   if (worst2 <= limit * limit) return;
   // Rare: find the element on the rank that holds it, for the message.
   m_system->syncToHost();
@@ -530,6 +531,7 @@ HistorySample Simulation::sample() const {
   s.bond_failures_instant_total = m_failures_instant_total;
   s.pile_contacts = m_touching;
   s.particles = particleCount();
+  s.max_element_speed = m_max_speed;  // phaseSample checked the guard just before
   if (m_feed) {
     s.particles_fed_total = m_feed->state().fed;
     s.particles_removed_total = m_feed->state().removed;

@@ -176,6 +176,7 @@ class Simulation {
   /// rank when an owned element is faster than run.max_speed_factor x
   /// ice.speed or its velocity is not finite. `timed`: adds to the timers.
   void checkGuard(bool timed);
+  double m_max_speed = 0.0;  ///< the fastest element at the last guard check [m/s]
   /// Brings m_pile up to date from the backend where the backend advances it.
   void syncPile() const;
   void recordSample();

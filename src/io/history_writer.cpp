@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -44,6 +45,7 @@ const Column kColumns[] = {
     {"particles_fed_total", "1", true},
     {"particles_removed_total", "1", true},
     {"removed_mass_total", "kg", false},
+    {"max_element_speed", "m/s", false},
 };
 constexpr int kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
 
@@ -51,7 +53,8 @@ double realColumn(const HistorySample& s, int c) {
   const double v[] = {s.time,    s.force_x,    s.force_y,       s.moment_z,
                       s.pile_x,  s.pile_y,     s.pile_rotation, s.pile_vx,
                       s.pile_vy, s.pile_omega, s.ice_speed,     s.relative_velocity};
-  return c < 12 ? v[c] : s.removed_mass_total;
+  if (c < 12) return v[c];
+  return c == 20 ? s.removed_mass_total : s.max_element_speed;
 }
 int64_t intColumn(const HistorySample& s, int c) {
   const int64_t v[] = {s.bond_failures,
@@ -192,7 +195,9 @@ HistoryWriter::HistoryWriter(const std::string& path, const HistoryAttributes& a
           check(H5Dwrite(m.dsets[c], H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
                 kColumns[c].name);
         } else {
-          const std::vector<double> v(keep, 0.0);
+          // An older history has no element speeds: its rows say "not recorded".
+          const bool speed = std::string(kColumns[c].name) == "max_element_speed";
+          const std::vector<double> v(keep, speed ? std::nan("") : 0.0);
           check(H5Dwrite(m.dsets[c], H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
                 kColumns[c].name);
         }

@@ -25,7 +25,16 @@ h = h5py.File(sys.argv[1], "r")["history"]
 fails, contacts, fx = h["bond_failures_total"][-1], h["pile_contacts"][:], h["force_x"][:]
 assert fails == 0, f"{fails} unbreakable bonds failed: the integration is unstable"
 assert contacts.max() > 0 and fx.max() > 0, "the block never pressed on the pile"
-print(f"  quiet: 0 failures, {contacts.max()} elements on the pile, peak Fx {fx.max()/1e3:.1f} kN")
+# The history's fastest element: the driven rows move at the ice speed V(t) in x from the
+# first step (at t = 0 every element is at rest), so it is never slower than that (to
+# rounding) after the first row, and the guard (2 m/s) bounds it from above.
+vmax, v = h["max_element_speed"][:], h["ice_speed"][:]
+assert vmax[0] == 0.0, f"max_element_speed {vmax[0]} at t = 0, where every element is at rest"
+assert (vmax[1:] >= v[1:] * (1 - 1e-12)).all(), \
+    f"max_element_speed below the ice speed: {(vmax[1:] - v[1:]).min()}"
+assert vmax.max() < 2.0, f"max_element_speed {vmax.max()} m/s, above the guard's 2 m/s"
+print(f"  quiet: 0 failures, {contacts.max()} elements on the pile, peak Fx {fx.max()/1e3:.1f} kN, "
+      f"fastest element {vmax.max():.4g} m/s")
 PY
 }
 run() {  # $1: name, then --set arguments

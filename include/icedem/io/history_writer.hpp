@@ -25,6 +25,9 @@ struct HistorySample {
   /// Elements in the domain, and fed and removed since the start (ice.feed, physics.md §10).
   int64_t particles = 0, particles_fed_total = 0, particles_removed_total = 0;
   double removed_mass_total = 0;  ///< [kg] of the removed elements
+  /// [m/s] the fastest element at the sample, over all ranks (the run-time
+  /// guard's value, physics.md §2.1): squeezed fragments, or an instability
+  double max_element_speed = 0;
 };
 
 /// Root attributes of the history file.
