@@ -172,11 +172,11 @@ class Simulation {
   /// on a miss counts it, doubles m_check_growth and says so.
   void verifyCheckBound(const RebuildCheck& all);
   StepParams stepParams() const;
-  /// The run-time guard (physics.md §2): throws CollectiveError on every
-  /// rank when an owned element is faster than run.max_speed_factor x
-  /// ice.speed or its velocity is not finite. `timed`: adds to the timers.
+  /// The run-time guard (physics.md §2.1): throws CollectiveError on every
+  /// rank when an owned element is faster than the model's guard_speed_limit
+  /// or its velocity is not finite; keeps the fastest speed for the history.
+  /// `timed`: adds to the timers.
   void checkGuard(bool timed);
-  double m_max_speed = 0.0;  ///< the fastest element at the last guard check [m/s]
   /// Brings m_pile up to date from the backend where the backend advances it.
   void syncPile() const;
   void recordSample();
@@ -201,6 +201,7 @@ class Simulation {
   int64_t m_failures_shear_total = 0;
   int64_t m_failures_instant_total = 0;
   int64_t m_touching = 0;
+  double m_max_speed = 0.0;  ///< the fastest element at the last guard check [m/s]
   int64_t m_overflow_total = 0;
   int64_t m_bonds_initial = 0;
   int64_t m_last_rebalance = 0;

@@ -48,13 +48,15 @@ const Column kColumns[] = {
     {"max_element_speed", "m/s", false},
 };
 constexpr int kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
+static_assert(kNumColumns == 22, "realColumn / intColumn follow kColumns' order");
 
 double realColumn(const HistorySample& s, int c) {
   const double v[] = {s.time,    s.force_x,    s.force_y,       s.moment_z,
                       s.pile_x,  s.pile_y,     s.pile_rotation, s.pile_vx,
                       s.pile_vy, s.pile_omega, s.ice_speed,     s.relative_velocity};
   if (c < 12) return v[c];
-  return c == 20 ? s.removed_mass_total : s.max_element_speed;
+  const double tail[] = {s.removed_mass_total, s.max_element_speed};  // after the 8 counts
+  return tail[c - 20];
 }
 int64_t intColumn(const HistorySample& s, int c) {
   const int64_t v[] = {s.bond_failures,

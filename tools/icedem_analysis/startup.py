@@ -16,12 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import contact as contact_mod
-from . import spectra
+from . import cycles, regime, spectra
 
-#: the load is read low-passed at this many natural frequencies, as the load
-#: cycles are (cycles.CYCLE_LOWPASS): a failure is a drop the pile answers,
-#: not the spike of one collapsing contact
-LOWPASS_NATURAL_FREQUENCIES = 2.0
 #: the start-up peak stands out: at least this many times the highest
 #: low-passed load after its drop. The regular cycles of intermittent
 #: crushing differ by less (the 0.04 m/s wind turbine's later peaks span
@@ -30,20 +26,15 @@ LOWPASS_NATURAL_FREQUENCIES = 2.0
 STANDOUT = 1.5
 #: the drop is over when the low-passed load has fallen this share of the
 #: way back from the floor to the peak: floor + DROP_LEVEL (peak - floor),
-#: the floor being the 1st percentile of the load after the peak (as the
-#: load range of the cycles is, cycles.RANGE_PERCENTILES). The 10 % level
+#: the floor being the lower percentile of the cycles' load range
+#: (cycles.RANGE_PERCENTILES) of the load after the peak. The 10 % level
 #: of the cycles' drop times would wait for the slow approach to the trough
 DROP_LEVEL = 0.2
-FLOOR_PERCENTILE = 1.0
 #: the record after the drop must last this many times as long as the
 #: start-up took to load (first contact to its peak): were the start-up
 #: only the first of regular cycles, the rest would then still hold two
 #: of them, and skipping it loses no cycle the verdict needs
 REST_FACTOR = 2.0
-#: the ice must bear on the pile this share of the rest of the record
-#: (regime.SUSTAINED_CONTACT_SHARE): a sheet that fails once and then
-#: leaves the pile has no steady stage, its one failure is the record
-REST_CONTACT_SHARE = 0.5
 
 
 @dataclass
@@ -51,7 +42,6 @@ class StartupFailure:
     t_peak: float         # s, the low-passed load's peak
     peak: float           # N, its value
     t_drop: float         # s, the load down to DROP_LEVEL of the way from its floor
-    i_drop: int           # sample index of t_drop
     later_max: float      # N, the highest low-passed load after the drop
     loading_s: float      # s, first contact to the peak
 
@@ -66,17 +56,21 @@ def find_startup_failure(hist, i_contact, i_end, natural_frequency, min_rest_s):
     skip: the highest low-passed load of those rows, if it stands out
     STANDOUT times above everything after its drop, and the rest lasts at
     least max(REST_FACTOR x its loading time, min_rest_s) with the ice
-    bearing on the pile REST_CONTACT_SHARE of it."""
+    bearing on the pile for a sustained share of it (regime.SUSTAINED_CONTACT_SHARE:
+    a sheet that fails once and then leaves the pile has no steady stage, its
+    one failure is the record). The load is read low-passed as the cycles
+    are (cycles.CYCLE_LOWPASS natural frequencies): a failure is a drop the
+    pile answers, not the spike of one collapsing contact."""
     t = hist.time[:i_end]
     force = np.asarray(hist.data["force_x"][:i_end], dtype=float)
     if i_contact is None or natural_frequency <= 0 or force.size - i_contact < 3:
         return None
-    smooth = spectra.lowpass(force, hist.fs, LOWPASS_NATURAL_FREQUENCIES * natural_frequency)
+    smooth = spectra.lowpass(force, hist.fs, cycles.CYCLE_LOWPASS * natural_frequency)
     i_peak = i_contact + int(np.argmax(smooth[i_contact:]))
     peak = float(smooth[i_peak])
     if peak <= 0:
         return None
-    floor = float(np.percentile(smooth[i_peak:], FLOOR_PERCENTILE))
+    floor = float(np.percentile(smooth[i_peak:], cycles.RANGE_PERCENTILES[0]))
     below = np.flatnonzero(smooth[i_peak:] < floor + DROP_LEVEL * (peak - floor))
     if not below.size:
         return None     # the record ends before the start-up load has dropped
@@ -90,7 +84,7 @@ def find_startup_failure(hist, i_contact, i_end, natural_frequency, min_rest_s):
         return None
     touching = contact_mod.contact_evidence(hist.data["pile_contacts"][i_drop:i_end],
                                             force[i_drop:], hist.fs)
-    if touching.share < REST_CONTACT_SHARE:
+    if touching.share < regime.SUSTAINED_CONTACT_SHARE:
         return None
     return StartupFailure(t_peak=float(t[i_peak]), peak=peak, t_drop=float(t[i_drop]),
-                          i_drop=i_drop, later_max=later_max, loading_s=loading)
+                          later_max=later_max, loading_s=loading)
