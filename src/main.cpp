@@ -70,6 +70,9 @@ int main(int argc, char** argv) {
                       "output folder (default: the run folder of the checkpoint)");
   restart->add_option("--end-time", opt.end_time, "shorten or extend the run [s]");
   restart->add_option("--backend", opt.backend, "cpu or cuda (overrides run.backend)");
+  restart->add_flag("--force", opt.force,
+                    "continue even if this icedem resolves the stored case to another "
+                    "configuration (keys added or defaults changed since)");
   restart->add_flag("--quiet", opt.quiet, "no progress lines");
 
   CLI::App* info = app.add_subcommand("info", "describe a case without running it");

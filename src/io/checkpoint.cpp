@@ -242,7 +242,19 @@ uint64_t configHash(const Config& c) {
   n.run.backend = BackendKind::Cpu;
   n.run.cuda_aware_mpi = false;
   n.neighbor.adaptive_skin = true;  // changes when lists are rebuilt, never the results
+  // The run-time guard stops a run, it never changes a result: a run
+  // continued with another limit is the same case. Its keys hash as their
+  // defaults, and the floor's line (added in e012c23) is left out, so the
+  // checkpoints written before it existed still continue.
+  const Config defaults{};
+  n.run.max_speed_factor = defaults.run.max_speed_factor;
+  n.run.max_speed_floor = defaults.run.max_speed_floor;
   std::string text = toTomlString(n);
+  {
+    const std::string l = "\nmax_speed_floor = -1.0\n";
+    const size_t at = text.find(l);
+    if (at != std::string::npos) text.erase(at, l.size() - 1);
+  }
   // A case without feed hashes as before the feed's keys existed, so the
   // checkpoints of earlier runs still continue (physics.md §10).
   if (!n.ice.feed)

@@ -188,6 +188,8 @@ TEST(Checkpoint, HashIgnoresOnlyWhatMayDifferOnRestart) {
   d.run.backend = BackendKind::Cuda;
   d.run.cuda_aware_mpi = true;
   d.neighbor.adaptive_skin = !c.neighbor.adaptive_skin;  // rebuild schedule only
+  d.run.max_speed_factor = 50.0;                         // the guard stops a run, never changes it
+  d.run.max_speed_floor = 0.0;
   EXPECT_EQ(configHash(c), configHash(d));
   Config e = c;
   e.ice.speed = 0.9;
