@@ -139,6 +139,45 @@ def intermittent_crushing(path, period=4.0, f_n=1.0, speed=0.04, loading=0.85,
     return write_history(path, t, force, x, vx, _ramp(t, speed), failures, contacts, root)
 
 
+def partial_failure_cycles(path, period=15.0, f_n=0.282, speed=0.04, loading=0.85,
+                           duration=80.0, contact=3.0, partial=2, keep=0.65, seed=6, **attrs):
+    """Saw-tooth cycles of `period` as intermittent_crushing's (the pile
+    carried by the ice while the load builds, a failure burst in each drop),
+    the ice failing every period; failure number `partial` (0-based; None:
+    none) is partial: the pile springs back only to `keep` of its peak
+    displacement and the next cycle loads on from there, so its peak is
+    1 + keep times the others. The wind turbine at the paper's element size
+    does this (docs/validation.md: four failures 15.6 s apart, the second
+    dropping the load by less than a whole cycle's swing)."""
+    rng = np.random.default_rng(seed)
+    t = _time(duration)
+    k = stiffness(f_n)
+    x, vx, rate = np.zeros(t.size), np.zeros(t.size), np.zeros(t.size)
+    base = 0.0
+    for j in range(int(np.ceil((duration - contact) / period))):
+        a = contact + j * period
+        rising = (t >= a) & (t < a + loading * period)
+        dropping = (t >= a + loading * period) & (t < a + period)
+        peak = base + speed * loading * period
+        end = keep * peak if j == partial else 0.0
+        x[rising] = base + speed * (t[rising] - a)
+        vx[rising] = speed * (1.0 + 0.01 * rng.standard_normal(int(rising.sum())))
+        s = (t[dropping] - a - loading * period) / ((1.0 - loading) * period)
+        x[dropping] = peak + (end - peak) * s
+        vx[dropping] = (end - peak) / ((1.0 - loading) * period)
+        rate[rising], rate[dropping] = 20.0, 400.0
+        base = end
+    force = 1.0e5 + k * x + 5.0e3 * rng.standard_normal(t.size)
+    failures = _poisson(rng, rate)
+    before = t < contact
+    force[before] = 0.0
+    contacts = np.where(before, 0, 50)
+    root = {"ice_speed": speed, "pile_natural_frequency_hz": f_n, "pile_stiffness": k,
+            "case_name": "icr_partial"}
+    root.update(attrs)
+    return write_history(path, t, force, x, vx, _ramp(t, speed), failures, contacts, root)
+
+
 def frequency_lock_in(path, f_n=0.7, speed=0.1, duration=60.0, seed=2, **attrs):
     """Displacement sinusoid at f_n whose velocity amplitude equals the ice
     speed, so relative_velocity = V (1 - cos) touches zero once per cycle

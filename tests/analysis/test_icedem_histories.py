@@ -196,16 +196,51 @@ class CompliantWindTurbineAt004(unittest.TestCase):
 
     def test_steady_stage_three_regular_cycles(self):
         # from 44 s: drops at 62.4, 76.7 and 91.0 s, 14.3 s apart to within 0.05 s
-        # (spacing CV 0.00), 4.0 natural periods: regular cycles, ICR with medium confidence
-        # (its one caveat: the ice on the pile 86 % of the window)
+        # (spacing CV 0.00), 4.0 natural periods: regular cycles, ICR with high confidence
+        # (the ice on the pile 86 % of the window: the spring-backs free it, as ICR may;
+        # a caveat below 75 %)
         r = self.steady
         c = r["evidence"]["cycles"]
         self.assertEqual(r["regime"], regime.ICR)
         self.assertEqual(c["count"], 3)
         self.assertAlmostEqual(c["period_s"], 14.3, delta=0.1)
         self.assertLess(c["period_cv"], regime.REGULAR_CV)
-        self.assertEqual(r["regime_confidence"], "medium")
+        self.assertEqual(r["regime_confidence"], "high")
         self.assertGreater(c["failure_rate_ratio_drops"], 10.0)   # 38 x
+
+
+class CompliantWindTurbineAt004PaperSize(unittest.TestCase):
+    """validation/gpu_wtfeed_V004_L11.h5: the wind turbine at the paper's
+    element size (0.11 m, 30 m wide, fed 11 m sheet) at 0.04 m/s, 74.8 s on
+    the GPU (docs/validation.md): failures at 19.8, 35, 51 and 67 s, the
+    pile carried by the ice between them; the one at 35 s partial (the load
+    from ~1.1 MN to ~0.3 MN with a ragged crushing phase, the pile springing
+    back by 130 mm of its 500), so the load's zigzag counts three drops,
+    spaced 31.6 and 15.6 s; the failures burst at all four."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.r = analyze(os.path.join(VALIDATION, "gpu_wtfeed_V004_L11.h5"))[0]
+
+    def test_intermittent_crushing_with_the_cycles_of_its_bursts(self):
+        r = self.r
+        c = r["evidence"]["cycles"]
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertEqual(c["count"], 3)
+        self.assertGreater(c["period_cv"], regime.REGULAR_CV)   # 0.34: irregular drops
+        bursts = c["failure_burst_times_s"]
+        # 20.3, 35.9, 52.2, 67.6 s (each at its highest failure rate, averaged over 0.9 s)
+        self.assertEqual(len(bursts), 4)
+        for t, expected in zip(bursts, (20.3, 35.9, 52.2, 67.6)):
+            self.assertAlmostEqual(t, expected, delta=0.5)
+        self.assertAlmostEqual(c["failure_burst_period_s"], 15.6, delta=0.3)
+        self.assertLess(c["failure_burst_cv"], 0.1)               # 0.03
+        self.assertIn("4 cycles of", r["regime_reason"])
+        # no caveat left: four regular cycles, saw-tooth 6 x, failures 29 x in the drops,
+        # the pile carried by the ice 46 % of the window, the ice on it 89 %
+        self.assertEqual(r["regime_confidence"], "high")
+        self.assertGreater(c["failure_rate_ratio_drops"], 10.0)
+        self.assertGreater(r["evidence"]["carried_by_ice_share"], 0.4)
 
 
 class CompliantWindTurbineAfterStartUp(unittest.TestCase):

@@ -11,7 +11,7 @@ import h5py
 import numpy as np
 
 import synthetic_history as syn
-from icedem_analysis import regime, statistics
+from icedem_analysis import cycles, regime, statistics
 from icedem_analysis.analysis import Settings, analyze
 from icedem_analysis.errors import InputError
 from icedem_analysis.spectra import WelchOptions
@@ -320,6 +320,53 @@ class StartUpFailure(_Files):
     def test_explicit_window_is_kept(self):
         r, _ = analyze(self.record("startup90b", 90.0, self.FIRST), Settings(t_from=5.0))
         self.assertAlmostEqual(r["window"]["t_start"], 5.0, delta=syn.DT)
+
+
+class PartialFailure(_Files):
+    """Cycles of 15 s on the wind turbine's pile, every failure a burst,
+    the third only partial: the pile springs back to 65 % of its peak, the
+    load drops by 35 % of a normal cycle (21 % of the record's range, less
+    than the 40 % swing of a counted drop), and the next cycle peaks 1.65 x
+    higher. In the window (13.6-80 s): failures at 15.75 + 15 j s, drops
+    counted at 4 of them, spaced 15, 30, 15 s (CV 0.35)."""
+
+    def test_the_cycles_are_counted_by_their_failure_bursts(self):
+        r, _ = analyze(syn.partial_failure_cycles(f"{self.tmp}/partial.h5"))
+        c = r["evidence"]["cycles"]
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertEqual(c["count"], 4)
+        self.assertGreater(c["period_cv"], regime.REGULAR_CV)
+        # one burst per failure, each within its drop (1.95 s from 15.75 + 15 j s)
+        self.assertEqual(len(c["failure_burst_times_s"]), 5)
+        for j, t in enumerate(c["failure_burst_times_s"]):
+            self.assertGreaterEqual(t, 15.75 + 15.0 * j - 0.5)
+            self.assertLessEqual(t, 15.75 + 2.25 + 15.0 * j + 0.5)
+        # the spacing of the bursts: 15 s to within the smoothing's 0.9 s
+        self.assertAlmostEqual(c["failure_burst_period_s"], 15.0, delta=0.5)
+        self.assertLess(c["failure_burst_cv"], 0.05)
+        self.assertEqual(c["drops_with_failure_burst"], 4)
+        self.assertIn("5 cycles of", r["regime_reason"])
+        self.assertIn("by the failure bursts", r["regime_reason"])
+        self.assertFalse(any("irregular" in text for text in r["regime_caveats"]))
+
+    def test_regular_drops_keep_their_own_period(self):
+        r, _ = analyze(syn.partial_failure_cycles(f"{self.tmp}/full.h5", partial=None))
+        c = r["evidence"]["cycles"]
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertEqual(c["count"], 5)
+        self.assertLess(c["period_cv"], regime.REGULAR_CV)
+        self.assertNotIn("by the failure bursts", r["regime_reason"])
+
+    def test_a_steady_failure_rate_has_no_train_of_bursts(self):
+        # random crushing with contact gaps: 300 failures/s (Poisson), none for 3 s of
+        # every 8 s. The gaps split the record into regions above a level of 20 % of the
+        # highest average (seven of them, 8 s apart: a false train of bursts); the level's
+        # other bound, 2 x the median average (~600/s), lies above every average
+        rng = np.random.default_rng(7)
+        t = np.arange(int(60.0 / syn.DT)) * syn.DT
+        rate = np.where(np.mod(t, 8.0) < 5.0, 300.0, 0.0)
+        steady = rng.poisson(rate * syn.DT)
+        self.assertLessEqual(len(cycles.failure_bursts(steady, 1.0 / syn.DT, F_N_WT)), 1)
 
 
 if __name__ == "__main__":

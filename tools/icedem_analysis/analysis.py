@@ -118,7 +118,7 @@ def _analyze(hist, s):
     threshold = s.moving_fraction * a["ice_speed"] if a["ice_speed"] > 0 else None
     load_cycles = None if fixed else cycles_mod.load_cycles(
         spectra.lowpass(force, fs, cycles_mod.CYCLE_LOWPASS * f_n), failures, v_carried, fs,
-        threshold, window.t_start)
+        threshold, window.t_start, f_n)
     evidence = regime.Evidence(
         fixed=fixed, natural_frequency=f_n, ice_speed=a["ice_speed"],
         dominant_frequency=f_dom, bin_width=dominant_psd.bin_width,
@@ -253,6 +253,9 @@ def _cycles_dict(c, f_n):
         "failures_in_drops_share": c.failures_in_drops,
         "drop_time_share": c.drop_time_share,
         "moving_with_ice_in_rises": c.moving_in_rises,
+        "failure_burst_times_s": list(c.burst_times),
+        "failure_burst_period_s": c.burst_period, "failure_burst_cv": c.burst_cv,
+        "drops_with_failure_burst": c.drops_with_burst,
     }
 
 

@@ -37,6 +37,20 @@ RANGE_PERCENTILES = (1.0, 99.0)
 #: down in a fraction of a period) are not loading phases. A saw-tooth drop
 #: then takes at least ~1/(4 f_n), still well under an ICR rise (> 1.25/f_n).
 CYCLE_LOWPASS = 2.0
+#: failure bursts: the bond failures per sample are averaged over this many
+#: natural periods (a quarter: the paper's unloading, 2 s of the 3.5 s
+#: period, stays one burst; the spring-back of a drop lasts about half a
+#: period)
+BURST_SMOOTHING = 0.25
+#: a burst is where that average reaches this share of its highest value in
+#: the window, and at least BURST_OVER_MEDIAN x its median: a failure rate
+#: steady in time (random crushing) then has its whole window above the
+#: level, one region, never a train of bursts
+BURST_LEVEL = 0.2
+BURST_OVER_MEDIAN = 2.0
+#: regions above the level closer than this many natural periods are one
+#: burst (a failure event's rate flickers about the level)
+BURST_MERGE = 0.5
 
 
 @dataclass
@@ -65,6 +79,10 @@ class Cycles:
     failures_in_drops: float = None      # share of the window's failures that fall in the drops
     drop_time_share: float = None        # share of the window taken by the drops
     moving_in_rises: float = None        # share of rise time with |v_rel| < fraction V (v_rel as given)
+    burst_times: list = field(default_factory=list)  # s, record time: bursts of bond failures
+    burst_period: float = None           # s, median spacing of the bursts (>= 2)
+    burst_cv: float = None               # std / mean of their spacings (>= 3 bursts)
+    drops_with_burst: int = 0            # drops with a burst within their drop or BURST_MERGE periods
 
     @property
     def count(self):
@@ -118,15 +136,56 @@ def _level_times(x, a, b, low, high, rising):
     return a + start, a + stop
 
 
-def load_cycles(smooth, failures, v_rel, fs, moving_threshold=None, t0=0.0):
+def failure_bursts(failures, fs, natural_frequency):
+    """Sample indices of the bursts of bond failures in a window: the
+    failures per sample averaged over BURST_SMOOTHING natural periods, the
+    regions where the average reaches the burst level (BURST_LEVEL of its
+    highest value and BURST_OVER_MEDIAN x its median), merged when closer
+    than BURST_MERGE periods; each burst at its highest average. The
+    unloading of an intermittent-crushing cycle is such a burst (the paper's
+    Fig. 15: the failures "vary near a small value" while the load builds,
+    and peak when the pile springs back), also where a partial failure
+    drops the load by less than a whole cycle's swing."""
+    f = np.asarray(failures, dtype=float)
+    if f.size < 3 or natural_frequency is None or natural_frequency <= 0 or f.max() <= 0:
+        return []
+    width = max(1, int(round(BURST_SMOOTHING / natural_frequency * fs)))
+    rate = np.convolve(f, np.ones(width) / width, mode="same")
+    level = max(BURST_LEVEL * rate.max(), BURST_OVER_MEDIAN * float(np.median(rate)))
+    above = rate >= level
+    if not above.any():
+        return []
+    change = np.flatnonzero(np.diff(above.astype(np.int8))) + 1
+    edges = np.concatenate(([0], change, [above.size]))
+    regions = [(a, b) for a, b in zip(edges[:-1], edges[1:]) if above[a]]
+    gap = BURST_MERGE / natural_frequency * fs
+    merged = []
+    for a, b in regions:
+        if merged and a - merged[-1][1] < gap:
+            merged[-1] = (merged[-1][0], b)
+        else:
+            merged.append((a, b))
+    return [int(a + np.argmax(rate[a:b])) for a, b in merged]
+
+
+def load_cycles(smooth, failures, v_rel, fs, moving_threshold=None, t0=0.0,
+                natural_frequency=None):
     """Cycles of the low-passed load `smooth` (CYCLE_LOWPASS natural
     frequencies in the analysis), with the failures per sample and the
     relative velocity of the same window. moving_threshold: |v_rel| below it
     counts as moving with the ice (None: not evaluated); t0: time of the
-    window's first sample (peak times are given in record time)."""
+    window's first sample (peak times are given in record time);
+    natural_frequency: for the failure bursts (None: not evaluated)."""
     x = np.asarray(smooth, dtype=float)
     lo, hi = np.percentile(x, RANGE_PERCENTILES) if x.size else (0.0, 0.0)
     result = Cycles(swing=float(CYCLE_SWING * (hi - lo)))
+    bursts = failure_bursts(failures, fs, natural_frequency)
+    result.burst_times = [t0 + i / fs for i in bursts]
+    if len(bursts) >= 2:
+        spacings = np.diff(result.burst_times)
+        result.burst_period = float(np.median(spacings))
+        if spacings.size >= 2:
+            result.burst_cv = float(spacings.std() / spacings.mean())
     if x.size < 3 or hi <= lo:
         return result
     turns = zigzag(x, result.swing)
@@ -161,6 +220,11 @@ def load_cycles(smooth, failures, v_rel, fs, moving_threshold=None, t0=0.0):
     result.shape_from_partial = not complete
     result.shape_ratio = float(np.median([c.rise_s / c.drop_s for c in used]))
     _failures_in_drops(result, np.asarray(failures, dtype=float), x.size, fs)
+    if bursts:
+        near = BURST_MERGE / natural_frequency * fs
+        result.drops_with_burst = sum(
+            1 for c in result.cycles
+            if any(c.drop_span[0] - near <= b <= c.drop_span[1] + near for b in bursts))
     if moving_threshold is not None:
         rising = np.zeros(x.size, dtype=bool)
         for c in result.cycles:

@@ -24,6 +24,8 @@ caveats: evidence near a threshold, few cycles, a short record.
 
 from dataclasses import dataclass, field
 
+from . import cycles as cycles_mod
+
 CBR = "continuous_brittle_crushing"
 ICR = "intermittent_crushing"
 FLI = "frequency_lock_in"
@@ -44,6 +46,10 @@ SUSTAINED_CONTACT_SHARE = 0.5
 #: continuous brittle crushing keeps the ice bearing on the pile at least
 #: this share of the time; less is a caveat of the CBR verdict
 CONTINUOUS_CONTACT_SHARE = 0.9
+#: intermittent crushing may free the pile while it springs back: the
+#: paper's unloading stage is 2 s of its 8.5 s cycle (Fig. 15, 24 %), so the
+#: ice bearing on the pile less than this share is a caveat of ICR
+ICR_CONTACT_SHARE = 0.75
 #: load periodic when its first autocorrelation peak is at least this high.
 #: A periodic load over >= 5 cycles gives r ~ 1 - T/N >= 0.8 (biased
 #: estimator); band-limited random crushing gives |r| < 0.2 after the
@@ -175,6 +181,24 @@ class Evidence:
                 and c.period_cv <= REGULAR_CV)
 
     @property
+    def regular_bursts(self):
+        """The bond failures burst at regular intervals (at least
+        REGULAR_MIN_DROPS bursts, spacing CV <= REGULAR_CV) and every load
+        drop has its burst: the cycles of intermittent crushing counted by
+        their failures, where a partial failure drops the load by less than
+        a whole swing (a drop the zigzag does not count)."""
+        c = self.cycles
+        return (c is not None and c.count >= 1 and len(c.burst_times) >= REGULAR_MIN_DROPS
+                and len(c.burst_times) >= c.count and c.burst_cv is not None
+                and c.burst_cv <= REGULAR_CV and c.drops_with_burst == c.count)
+
+    @property
+    def cycles_by_bursts(self):
+        """The cycle period and count are the failure bursts' (not the
+        drops'): the drops are irregular or too few, the bursts regular."""
+        return not self.regular_cycles and self.regular_bursts
+
+    @property
     def load_periodic(self):
         """By the autocorrelation only: three or four drops spaced evenly by
         chance are common in a random load low-passed near f_n, so regular
@@ -271,6 +295,23 @@ def _cycle_checks(ev):
                if c.count < REGULAR_MIN_DROPS else "irregular",
                f"drops of >= 40 % of the load range; regular: >= {REGULAR_MIN_DROPS} drops, "
                f"spacing CV <= {REGULAR_CV}")]
+    if c.burst_times:
+        n = len(c.burst_times)
+        spacing = (f"; spacing {_fmt(c.burst_period)} s = {c.burst_period * f_n:.3g} natural "
+                   f"periods" if c.burst_period is not None else "")
+        spacing += f", CV {c.burst_cv:.2f}" if c.burst_cv is not None else ""
+        outcome = ("regular, a burst in every drop: the cycles by the bursts"
+                   if ev.cycles_by_bursts else "regular" if ev.regular_bursts else
+                   "too few" if n < REGULAR_MIN_DROPS else
+                   "irregular" if c.burst_cv is None or c.burst_cv > REGULAR_CV else
+                   "regular, but not a burst in every drop")
+        checks.append(("failure bursts", f"{n} at {', '.join(f'{t:.3g}' for t in c.burst_times[:8])}"
+                       f"{' ...' if n > 8 else ''} s{spacing}; {c.drops_with_burst} of "
+                       f"{c.count} drop(s) with a burst", outcome,
+                       f"failures averaged over {cycles_mod.BURST_SMOOTHING:g} natural periods "
+                       f"reach {cycles_mod.BURST_LEVEL:.0%} of their highest and "
+                       f"{cycles_mod.BURST_OVER_MEDIAN:g} x their median; regular: >= "
+                       f"{REGULAR_MIN_DROPS}, CV <= {REGULAR_CV}, a burst in every drop"))
     shape = ("saw-tooth" if c.shape_ratio >= SAWTOOTH_RATIO else "not a saw-tooth")
     checks.append(("saw-tooth shape", f"median rise/drop time {c.shape_ratio:.3g}"
                    + (" (partial rises only: a lower bound)" if c.shape_from_partial else ""),
@@ -501,19 +542,22 @@ def _icr(ev, share):
     if c.shape_ratio < SAWTOOTH_RATIO:
         why.append(f"the load rises {c.shape_ratio:.3g} x as long as it drops, not a saw-tooth "
                    f"(>= {SAWTOOTH_RATIO:g})")
-    period = c.period if c.period is not None else c.longest_rise
+    by_bursts = ev.cycles_by_bursts
+    period = (c.burst_period if by_bursts else c.period if c.period is not None
+              else c.longest_rise)
+    count = len(c.burst_times) if by_bursts else c.count
     if period * f_n < 1.0 / ICR_MAX_RATIO:
         why.append(f"load cycle {period:.3g} s = {period * f_n:.3g} natural periods, not above "
                    f"{1.0 / ICR_MAX_RATIO:.3g}")
     if why:
         return None, why
     caveats = [w for w in _window_caveats(ev, spectral=False)]
-    if c.count == 1:
+    if count == 1:
         caveats.append(("one load cycle in the window: the period is only bounded from below; a "
                         "longer record would show whether the cycle repeats", MAJOR))
-    elif c.count == 2:
+    elif count == 2:
         caveats.append(("two load cycles in the window", MINOR))
-    if c.period_cv is not None and c.period_cv > REGULAR_CV:
+    if not by_bursts and c.period_cv is not None and c.period_cv > REGULAR_CV:
         caveats.append((f"irregular cycles (spacing CV {c.period_cv:.2f})", MINOR))
     if _near_above(share, ICR_MIN_SHARE):
         caveats.append((f"the pile is carried by the ice {_pct(share)} of the time, near the "
@@ -524,18 +568,20 @@ def _icr(ev, share):
     if c.failure_ratio is None or c.failure_ratio < FAILURE_BURST_RATIO:
         caveats.append(("the bond failures are not concentrated in the load drops", MINOR))
     touching = ev.contact
-    if touching is not None and touching.share < CONTINUOUS_CONTACT_SHARE:
+    if touching is not None and touching.share < ICR_CONTACT_SHARE:
         caveats.append((f"the ice bears on the pile only {_pct(touching.share)} of the window",
                         MINOR))
     if c.moving_in_rises is not None and c.moving_in_rises < MOVING_IN_RISES:
         caveats.append((f"the pile is carried by the ice only {_pct(c.moving_in_rises)} of the rise time",
                         MINOR))
-    cycle = (f"{c.count} cycles of {c.period:.3g} s ({c.period * f_n:.3g} natural periods)"
+    cycle = (f"{count} cycles of {period:.3g} s ({period * f_n:.3g} natural periods) by the "
+             f"failure bursts, {c.count} with a load drop of a whole swing" if by_bursts else
+             f"{c.count} cycles of {c.period:.3g} s ({c.period * f_n:.3g} natural periods)"
              if c.period is not None else
              f"one cycle, its rise {c.longest_rise:.3g} s ({c.longest_rise * f_n:.3g} natural periods)")
     burst = ("; the bond failures burst in the drops" if c.failure_ratio is not None and
              c.failure_ratio >= FAILURE_BURST_RATIO else "")
-    return Verdict(ICR, "periodic saw-tooth" if c.count >= 2 else "saw-tooth",
+    return Verdict(ICR, "periodic saw-tooth" if count >= 2 else "saw-tooth",
                    f"saw-tooth load ({cycle}, rising {c.shape_ratio:.3g} x as long as it drops), the "
                    f"pile carried by the ice {_pct(share)} of the window"
                    + (f" and {_pct(c.moving_in_rises)} of the rise time" if c.moving_in_rises
