@@ -153,6 +153,20 @@ class Plots(_Runs):
             self.assertEqual(code, 2, bad)
             self.assertIn(message, err)
 
+    def test_sweep_keeps_a_run_too_short_for_a_regime(self):
+        # 1.5 natural periods of the 1 Hz pile (analyze refuses it, test_bad_input): in a
+        # sweep the run keeps its loads and displacements, its regime not judged
+        code, out, err = run_main("sweep", f"{self.icr}@10:11.5", self.cbr, "--json")
+        self.assertEqual(code, 0, err)
+        runs = {r["file"]: r for r in json.loads(out)["runs"]}
+        short = runs[self.icr]
+        self.assertEqual(short["regime"], "record_too_short")
+        self.assertEqual(short["regime_confidence"], "low")
+        self.assertIn("1.5 natural periods", short["regime_reason"])
+        self.assertGreater(short["load_mean"], 0.0)
+        self.assertIsNotNone(short["mean_displacement"])
+        self.assertEqual(runs[self.cbr]["regime"], "continuous_brittle_crushing")
+
     def test_sweep_bad_panels(self):
         code, _, err = run_main("sweep", self.cbr, self.icr, "--plots", f"{self.tmp}/bad",
                                 "--panels", "0.3")

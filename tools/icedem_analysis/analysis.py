@@ -37,6 +37,10 @@ class Settings:
     acf_cutoff: float = None       # Hz; None = automatic, 0 = off
     c_r: float = iso19906.C_R_ARCTIC   # Pa; None = attribute ice_compressive_strength
     iso_edition: int = 2019
+    #: a compliant pile's window under statistics.MIN_WINDOW_PERIODS gives its
+    #: statistics and the verdict regime.TOO_SHORT instead of an error (sweep,
+    #: compare: one short run must not hide the others)
+    short_records: bool = False
 
 
 @dataclass
@@ -85,7 +89,8 @@ def _analyze(hist, s):
     touching = contact_mod.contact_evidence(window.take(hist.data["pile_contacts"]), force, fs)
     periods = window.duration * f_n if not fixed else None
     sustained = touching.share >= regime.SUSTAINED_CONTACT_SHARE
-    if not fixed and sustained and periods < statistics.MIN_WINDOW_PERIODS:
+    short = not fixed and sustained and periods < statistics.MIN_WINDOW_PERIODS
+    if short and not s.short_records:
         needed = statistics.MIN_WINDOW_PERIODS / f_n
         raise InputError(f"{path}: record too short for a vibration regime: the analysis window "
                          f"{window.t_start:.3f} .. {window.t_end:.3f} s ({window.n} samples) holds "
@@ -133,7 +138,8 @@ def _analyze(hist, s):
         evidence.coherence = spectra.coherence_at(force, failures, fs, welch_opts, f_dom)
         evidence.coherence_load_frequency = spectra.coherence_at(
             force, failures, fs, welch_opts, evidence.load_frequency or evidence.acf_frequency)
-    verdict = regime.classify(evidence)
+    verdict = (regime.too_short(periods, statistics.MIN_WINDOW_PERIODS) if short else
+               regime.classify(evidence))
 
     c_r = s.c_r if s.c_r is not None else a.get("ice_compressive_strength")
     if c_r is None or c_r <= 0:

@@ -326,7 +326,9 @@ def panel_runs(items, panels):
 def cmd_sweep(args, settings):
     if args.panel_span is not None and args.panel_span <= 0:
         raise InputError(f"--panel-span must be positive, got {args.panel_span:g}")
-    items = sorted(analyze_runs(args.files, settings), key=lambda item: item[0]["ice_speed"])
+    # a run too short for a regime still has its loads and displacements (Fig. 13)
+    items = sorted(analyze_runs(args.files, dataclasses.replace(settings, short_records=True)),
+                   key=lambda item: item[0]["ice_speed"])
     results = [r for r, _ in items]
     chosen = panel_runs(items, args.panels)
     obj = {"runs": results}

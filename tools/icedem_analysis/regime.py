@@ -32,6 +32,9 @@ FLI = "frequency_lock_in"
 NO_INTERACTION = "no_interaction"
 INTERMITTENT_CONTACT = "intermittent_contact"
 INDETERMINATE = "indeterminate"
+#: a sweep's record shorter than statistics.MIN_WINDOW_PERIODS: its loads and
+#: displacements are given, its regime is not judged
+TOO_SHORT = "record_too_short"
 NOT_APPLICABLE = "not_applicable"
 
 #: contact: below this share of the window with pile_contacts > 0 the pile
@@ -116,9 +119,10 @@ PAPER_TERMS = {
     INTERMITTENT_CONTACT: "separate impacts, no steady crushing",
     INDETERMINATE: "not matched",
     NOT_APPLICABLE: "fixed structure",
+    TOO_SHORT: "not judged (record too short)",
 }
 ISO_TERMS = {CBR: "CBR", ICR: "ICR", FLI: "FLI", NO_INTERACTION: "-",
-             INTERMITTENT_CONTACT: "-", INDETERMINATE: "-", NOT_APPLICABLE: "-"}
+             INTERMITTENT_CONTACT: "-", INDETERMINATE: "-", NOT_APPLICABLE: "-", TOO_SHORT: "-"}
 
 #: names accepted for --expect: ours, ISO's abbreviations, the paper's words
 _ALIASES = {
@@ -233,7 +237,7 @@ class Verdict:
 
     @property
     def confidence(self):
-        if self.regime == INDETERMINATE:
+        if self.regime in (INDETERMINATE, TOO_SHORT):
             return "low"
         score = sum(w for _, w in self.caveats)
         return "high" if score == 0 else "medium" if score == MINOR else "low"
@@ -345,6 +349,16 @@ def _window_caveats(ev, spectral):
         caveats.append((f"the Welch segments hold {ev.segment_periods:.3g} natural periods (< 2): the "
                         "displacement peak is not resolved", MAJOR))
     return caveats
+
+
+def too_short(periods, needed):
+    """The verdict of a sweep's record whose window holds fewer than
+    `needed` natural periods: no regime, the statistics only."""
+    return Verdict(TOO_SHORT, "not judged",
+                   f"the window holds {periods:.3g} natural periods of the pile, fewer than the "
+                   f"{needed:g} a regime needs: its loads and displacements are given, its regime "
+                   "is not judged (a longer record would be)",
+                   [], [(f"{periods:.3g} natural periods", MAJOR)])
 
 
 def classify(ev):
