@@ -112,7 +112,6 @@ def intermittent_crushing(path, period=4.0, f_n=1.0, speed=0.04, loading=0.85,
     edge of a simulated sheet, docs/analysis.md section 1)."""
     rng = np.random.default_rng(seed)
     t = _time(duration)
-    k = stiffness(f_n)
     first = startup * period
     after = t - contact >= first
     cycle = np.where(after, period, first)                  # length of the cycle at t
@@ -127,14 +126,23 @@ def intermittent_crushing(path, period=4.0, f_n=1.0, speed=0.04, loading=0.85,
         vx = vx + np.where(load_phase, ringing * speed * np.sin(phase), 0.0)
         x = x + np.where(load_phase, ringing * speed / (2.0 * np.pi * f_n) * (1.0 - np.cos(phase)),
                          0.0)
+    return _carried_pile_history(path, rng, t, x, vx, np.where(load_phase, 20.0, 400.0),
+                                 contact, speed, f_n, "icr", attrs)
+
+
+def _carried_pile_history(path, rng, t, x, vx, failure_rate, contact, speed, f_n, name, attrs):
+    """The saw-tooth scenarios' record: the load follows the pile
+    (1e5 N + k x, noise 5 kN), the failures are Poisson at `failure_rate`
+    per second, nothing before `contact`, 50 particles on the pile after."""
+    k = stiffness(f_n)
     force = 1.0e5 + k * x + 5.0e3 * rng.standard_normal(t.size)
-    failures = _poisson(rng, np.where(load_phase, 20.0, 400.0))
+    failures = _poisson(rng, failure_rate)
     before = t < contact
     for arr in (x, vx, force, failures):
         arr[before] = 0
     contacts = np.where(before, 0, 50)
     root = {"ice_speed": speed, "pile_natural_frequency_hz": f_n, "pile_stiffness": k,
-            "case_name": "icr"}
+            "case_name": name}
     root.update(attrs)
     return write_history(path, t, force, x, vx, _ramp(t, speed), failures, contacts, root)
 
@@ -151,7 +159,6 @@ def partial_failure_cycles(path, period=15.0, f_n=0.282, speed=0.04, loading=0.8
     dropping the load by less than a whole cycle's swing)."""
     rng = np.random.default_rng(seed)
     t = _time(duration)
-    k = stiffness(f_n)
     x, vx, rate = np.zeros(t.size), np.zeros(t.size), np.zeros(t.size)
     base = 0.0
     for j in range(int(np.ceil((duration - contact) / period))):
@@ -167,15 +174,8 @@ def partial_failure_cycles(path, period=15.0, f_n=0.282, speed=0.04, loading=0.8
         vx[dropping] = (end - peak) / ((1.0 - loading) * period)
         rate[rising], rate[dropping] = 20.0, 400.0
         base = end
-    force = 1.0e5 + k * x + 5.0e3 * rng.standard_normal(t.size)
-    failures = _poisson(rng, rate)
-    before = t < contact
-    force[before] = 0.0
-    contacts = np.where(before, 0, 50)
-    root = {"ice_speed": speed, "pile_natural_frequency_hz": f_n, "pile_stiffness": k,
-            "case_name": "icr_partial"}
-    root.update(attrs)
-    return write_history(path, t, force, x, vx, _ramp(t, speed), failures, contacts, root)
+    return _carried_pile_history(path, rng, t, x, vx, rate, contact, speed, f_n, "icr_partial",
+                                 attrs)
 
 
 def frequency_lock_in(path, f_n=0.7, speed=0.1, duration=60.0, seed=2, **attrs):
