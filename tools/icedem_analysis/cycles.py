@@ -149,7 +149,8 @@ def failure_bursts(failures, fs, natural_frequency):
     f = np.asarray(failures, dtype=float)
     if f.size < 3 or natural_frequency is None or natural_frequency <= 0 or f.max() <= 0:
         return []
-    width = max(1, int(round(BURST_SMOOTHING / natural_frequency * fs)))
+    # (at most the window: np.convolve's "same" has the longer input's length)
+    width = min(f.size, max(1, int(round(BURST_SMOOTHING / natural_frequency * fs))))
     rate = np.convolve(f, np.ones(width) / width, mode="same")
     level = max(BURST_LEVEL * rate.max(), BURST_OVER_MEDIAN * float(np.median(rate)))
     above = rate >= level
