@@ -93,11 +93,12 @@ std::string foreignHistory(const std::string& out_dir, const std::filesystem::pa
   if (stored.empty()) return std::string();  // an empty history, or none we can read
   uint64_t theirs = 0;
   try {
-    theirs = configHash(parseConfig(stored, {}, target.string()));
+    const Config c = parseConfig(stored, {}, target.string());
+    if (configHashMatches(info.config_hash, c)) return std::string();
+    theirs = configHash(c);
   } catch (const ConfigError&) {
     return std::string();  // a history of another icedem version: no verdict
   }
-  if (theirs == info.config_hash) return std::string();
   return "holds the history of another run (configuration hash " + hashHex(theirs) +
          ", the checkpoint's " + hashHex(info.config_hash) +
          "): continuing it there would join two runs in one history; choose another --out "
@@ -268,7 +269,7 @@ int runCase(const Config& c, const CommandOptions& o, const std::string& out_dir
     prepareHistory(out_dir, *info, comm, true);  // refusals first, nothing written yet
     const int64_t step = restartStep(sim, *info, o, out_dir);
     const uint64_t mine = configHash(c);
-    if (mine != info->config_hash && comm.isRoot())
+    if (!configHashMatches(info->config_hash, c) && comm.isRoot())
       std::printf(
           "warning: --force: continuing %s (configuration hash %s) with this case (hash %s)\n",
           info->path.c_str(), hashHex(info->config_hash).c_str(), hashHex(mine).c_str());

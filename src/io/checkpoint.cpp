@@ -233,9 +233,10 @@ std::string inspect(const std::string& path, CheckpointInfo& info) {
   throw CheckpointError("cannot restart from " + path + ": " + why);
 }
 
-}  // namespace
-
-uint64_t configHash(const Config& c) {
+/// configHash's text and hash; `guard_as_default` false gives the hash of
+/// the binaries e012c23 to 2e2e88f (the guard's keys as given, the floor's
+/// line in the text).
+uint64_t hashOfCase(const Config& c, bool guard_as_default) {
   Config n = c;
   n.time.end_time = 0.0;
   n.output = OutputConfig{};
@@ -246,11 +247,13 @@ uint64_t configHash(const Config& c) {
   // continued with another limit is the same case. Its keys hash as their
   // defaults, and the floor's line (added in e012c23) is left out, so the
   // checkpoints written before it existed still continue.
-  const Config defaults{};
-  n.run.max_speed_factor = defaults.run.max_speed_factor;
-  n.run.max_speed_floor = defaults.run.max_speed_floor;
+  if (guard_as_default) {
+    const Config defaults{};
+    n.run.max_speed_factor = defaults.run.max_speed_factor;
+    n.run.max_speed_floor = defaults.run.max_speed_floor;
+  }
   std::string text = toTomlString(n);
-  {
+  if (guard_as_default) {
     const std::string l = "\nmax_speed_floor = -1.0\n";
     const size_t at = text.find(l);
     if (at != std::string::npos) text.erase(at, l.size() - 1);
@@ -265,6 +268,14 @@ uint64_t configHash(const Config& c) {
       if (at != std::string::npos) text.erase(at, l.size() - 1);
     }
   return fnv1a64(text);
+}
+
+}  // namespace
+
+uint64_t configHash(const Config& c) { return hashOfCase(c, true); }
+
+bool configHashMatches(uint64_t stored, const Config& c) {
+  return stored == configHash(c) || stored == hashOfCase(c, false);
 }
 
 std::string hashHex(uint64_t h) {
@@ -599,7 +610,7 @@ void checkCheckpointFits(const CheckpointInfo& info, const Config& c, int64_t pa
     refuse(info.path, os.str());
   }
   const uint64_t mine = configHash(c);
-  if (mine != info.config_hash && !force)
+  if (!configHashMatches(info.config_hash, c) && !force)
     refuse(info.path, "it was written by another case (configuration hash " +
                           hashHex(info.config_hash) + " in the checkpoint, " + hashHex(mine) +
                           " for this case); --force overrides");

@@ -198,6 +198,12 @@ TEST(Checkpoint, HashIgnoresOnlyWhatMayDifferOnRestart) {
   f.time.dt = 1e-5;
   EXPECT_NE(configHash(c), configHash(f));
   EXPECT_EQ(hashHex(0x1234abcdULL), "000000001234abcd");
+  // The restart's test: today's hash, whatever the guard (a checkpoint of the
+  // binaries e012c23-2e2e88f, whose hash took the guard in, was checked by
+  // hand against a checkpoint that 2e2e88f refused: docs/output-format.md)
+  EXPECT_TRUE(configHashMatches(configHash(d), c));
+  EXPECT_FALSE(configHashMatches(configHash(e), c));
+  EXPECT_FALSE(configHashMatches(configHash(f), c));
 }
 
 TEST(Checkpoint, RefusesOtherCaseAndMissingFile) {

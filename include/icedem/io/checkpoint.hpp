@@ -41,6 +41,10 @@ constexpr int64_t kCheckpointOldestReadable = 1;
 /// keys that may legitimately differ on a restart normalised: time.end_time,
 /// every output.* key and run.backend.
 uint64_t configHash(const Config& c);
+/// Whether a checkpoint's stored hash is case c's: configHash, or the hash
+/// of the binaries e012c23 to 2e2e88f, which took the run-time guard's keys
+/// in (their checkpoints continue without --force).
+bool configHashMatches(uint64_t stored, const Config& c);
 /// 16 lower-case hex digits.
 std::string hashHex(uint64_t h);
 
