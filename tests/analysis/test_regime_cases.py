@@ -359,7 +359,7 @@ class PartialFailure(_Files):
 
     def test_a_steady_failure_rate_has_no_train_of_bursts(self):
         # random crushing with contact gaps: 300 failures/s (Poisson), none for 3 s of
-        # every 8 s. The gaps split the record into regions above a level of 20 % of the
+        # every 8 s. The gaps split the record into regions above a level of 10 % of the
         # highest average (seven of them, 8 s apart: a false train of bursts); the level's
         # other bound, 2 x the median average (~600/s), lies above every average
         rng = np.random.default_rng(7)

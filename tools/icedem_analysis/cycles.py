@@ -45,8 +45,11 @@ BURST_SMOOTHING = 0.25
 #: a burst is where that average reaches this share of its highest value in
 #: the window, and at least BURST_OVER_MEDIAN x its median: a failure rate
 #: steady in time (random crushing) then has its whole window above the
-#: level, one region, never a train of bursts
-BURST_LEVEL = 0.2
+#: level, one region, never a train of bursts. The failure events of one
+#: record differ tenfold: the coarse wind turbine at 0.04 m/s fails with
+#: 2,000-2,700 failures where a fresh edge gives way and 380-450 in a
+#: partial failure (averages 11-15 % of the highest); all are cycles
+BURST_LEVEL = 0.1
 BURST_OVER_MEDIAN = 2.0
 #: regions above the level closer than this many natural periods are one
 #: burst (a failure event's rate flickers about the level)
