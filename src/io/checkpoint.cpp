@@ -233,6 +233,14 @@ std::string inspect(const std::string& path, CheckpointInfo& info) {
   throw CheckpointError("cannot restart from " + path + ": " + why);
 }
 
+/// Removes the TOML line `line` (a key that did not exist when older
+/// checkpoints were written) from `text`, so the text hashes as then.
+void eraseLine(std::string& text, const std::string& line) {
+  const std::string l = "\n" + line + "\n";
+  const size_t at = text.find(l);
+  if (at != std::string::npos) text.erase(at, l.size() - 1);
+}
+
 /// configHash's text and hash; `guard_as_default` false gives the hash of
 /// the binaries e012c23 to 2e2e88f (the guard's keys as given, the floor's
 /// line in the text).
@@ -253,20 +261,13 @@ uint64_t hashOfCase(const Config& c, bool guard_as_default) {
     n.run.max_speed_floor = defaults.run.max_speed_floor;
   }
   std::string text = toTomlString(n);
-  if (guard_as_default) {
-    const std::string l = "\nmax_speed_floor = -1.0\n";
-    const size_t at = text.find(l);
-    if (at != std::string::npos) text.erase(at, l.size() - 1);
-  }
+  if (guard_as_default) eraseLine(text, "max_speed_floor = -1.0");
   // A case without feed hashes as before the feed's keys existed, so the
   // checkpoints of earlier runs still continue (physics.md §10).
   if (!n.ice.feed)
     for (const char* line : {"feed = false", "clear_downstream = -1.0", "clear_fragment_size = 10",
-                             "clear_fragment_distance = -1.0"}) {
-      const std::string l = std::string("\n") + line + "\n";
-      const size_t at = text.find(l);
-      if (at != std::string::npos) text.erase(at, l.size() - 1);
-    }
+                             "clear_fragment_distance = -1.0"})
+      eraseLine(text, line);
   return fnv1a64(text);
 }
 

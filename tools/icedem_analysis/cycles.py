@@ -139,6 +139,16 @@ def _level_times(x, a, b, low, high, rising):
     return a + start, a + stop
 
 
+def _spacing(times):
+    """(median spacing, its coefficient of variation) of event times: the
+    median from 2 events, the CV (std / mean) from 3; None where too few."""
+    if len(times) < 2:
+        return None, None
+    spacings = np.diff(times)
+    cv = float(spacings.std() / spacings.mean()) if spacings.size >= 2 else None
+    return float(np.median(spacings)), cv
+
+
 def failure_bursts(failures, fs, natural_frequency):
     """Sample indices of the bursts of bond failures in a window: the
     failures per sample averaged over BURST_SMOOTHING natural periods, the
@@ -185,11 +195,7 @@ def load_cycles(smooth, failures, v_rel, fs, moving_threshold=None, t0=0.0,
     result = Cycles(swing=float(CYCLE_SWING * (hi - lo)))
     bursts = failure_bursts(failures, fs, natural_frequency)
     result.burst_times = [t0 + i / fs for i in bursts]
-    if len(bursts) >= 2:
-        spacings = np.diff(result.burst_times)
-        result.burst_period = float(np.median(spacings))
-        if spacings.size >= 2:
-            result.burst_cv = float(spacings.std() / spacings.mean())
+    result.burst_period, result.burst_cv = _spacing(result.burst_times)
     if x.size < 3 or hi <= lo:
         return result
     turns = zigzag(x, result.swing)
@@ -214,11 +220,7 @@ def load_cycles(smooth, failures, v_rel, fs, moving_threshold=None, t0=0.0,
         return result
     result.peak_times = [t0 + c.peak * dt for c in result.cycles]
     result.longest_rise = max((c.peak - c.trough_before) * dt for c in result.cycles)
-    if len(result.cycles) >= 2:
-        spacings = np.diff(result.peak_times)
-        result.period = float(np.median(spacings))
-        if spacings.size >= 2:
-            result.period_cv = float(spacings.std() / spacings.mean())
+    result.period, result.period_cv = _spacing(result.peak_times)
     complete = [c for c in result.cycles if not c.rise_partial]
     used = complete or result.cycles
     result.shape_from_partial = not complete
