@@ -211,7 +211,7 @@ class CompliantWindTurbineAt004(unittest.TestCase):
 
 class CompliantWindTurbineAt004PaperSize(unittest.TestCase):
     """validation/gpu_wtfeed_V004_L11.h5: the wind turbine at the paper's
-    element size (0.11 m, 30 m wide, fed 11 m sheet) at 0.04 m/s, 74.8 s on
+    element size (0.11 m, 30 m wide, fed 11 m sheet) at 0.04 m/s, 80 s on
     the GPU (docs/validation.md): failures at 19.8, 35, 51 and 67 s, the
     pile carried by the ice between them; the one at 35 s partial (the load
     from ~1.1 MN to ~0.3 MN with a ragged crushing phase, the pile springing
@@ -281,6 +281,30 @@ class CompliantWindTurbineAt10(unittest.TestCase):
         self.assertGreater(r["evidence"]["load_to_natural"], regime.LOCK_IN_BAND[1])
         self.assertEqual(r["evidence"]["moving_with_ice_share"], 0.0)
         self.assertTrue(any("its own rate" in c for c in r["regime_caveats"]))
+
+
+class CompliantWindTurbineAt05PaperSize(unittest.TestCase):
+    """validation/gpu_wtfeed_V05_L11.h5 from 2 s: the wind turbine at the
+    paper's element size at 0.5 m/s, fed, 20 s on the GPU. The relative
+    velocity stays between 0.38 and 0.61 m/s (never below 0.75 V), the ice
+    bears on the pile 98.5 % of the window, the load is broadband (its
+    autocorrelation's first peak 0.08) and the pile rings at its own
+    0.28 Hz: the paper's random vibration."""
+
+    def test_random_crushing_never_carried(self):
+        r = analyze(os.path.join(VALIDATION, "gpu_wtfeed_V05_L11.h5"), Settings(t_from=2.0))[0]
+        self.assertEqual(r["regime"], regime.CBR)
+        ev = r["evidence"]
+        self.assertEqual(ev["moving_with_ice_share"], 0.0)
+        self.assertEqual(ev["carried_by_ice_share"], 0.0)
+        self.assertFalse(ev["load_periodic"])
+        # 18 s hold 5.1 natural periods: 4 Welch segments of 2 periods, said as a caveat
+        self.assertTrue(r["psd"]["segments_adapted"])
+        self.assertEqual(r["regime_confidence"], "medium")
+        # the displacement's peak is the pile's own mode (0.293 Hz bin of 0.098 Hz
+        # around f_n = 0.282 Hz): the ice excites the structure, it does not drive it
+        self.assertAlmostEqual(ev["dominant_frequency_hz"], ev["natural_frequency_hz"],
+                               delta=ev["psd_bin_width_hz"])
 
 
 def _binary():
