@@ -43,6 +43,19 @@
 # (processes time-share it; the host-side waits of one fill the other's).
 # VALIDATION_LIMIT (seconds, default 560) bounds the whole batch; each run
 # gets what is left.
+# A batch longer than one device call (10 minutes) runs detached, so a run
+# needs no checkpoint to cross calls (a 250 MB checkpoint cannot come back):
+# the device keeps a process that started its own session while the
+# machine stays warm. First call: copy tools/, inputs/ and .devbundle/ to
+# /tmp/repo (the tree is re-sent on every call), then
+#   cd /tmp/repo; OUT=/tmp/val VALIDATION_LIMIT=1440 VALIDATION_RUNS=... \
+#     setsid nohup bash tools/validation-runs.sh > /tmp/val/driver.log 2>&1 < /dev/null &
+#   sleep 570; cp /tmp/val/* $OUT/
+# and the next calls, at once (the machine goes back 30 s after a call):
+#   for i in $(seq 1 115); do grep -q '^batch:' /tmp/val/runs.txt && break; sleep 5; done
+#   cp /tmp/val/* $OUT/
+# VALIDATION_LIMIT must end the batch within the session's device time
+# (30 minutes held, start-up included).
 set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$here"
