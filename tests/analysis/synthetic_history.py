@@ -178,6 +178,34 @@ def partial_failure_cycles(path, period=15.0, f_n=0.282, speed=0.04, loading=0.8
                                  attrs)
 
 
+def cycles_with_fresh_edges(path, lengths=(13, 12, 15, 14, 40, 13, 12, 14, 15, 40, 13, 14),
+                            f_n=0.282, speed=0.04, loading=0.85, contact=3.0, seed=8, **attrs):
+    """Saw-tooth cycles of the given lengths (s) one after another, as
+    intermittent_crushing's (the pile carried by the ice while the load
+    builds, springing back to rest in a failure burst), among them long
+    loadings (the 40 s ones) that carry the pile, and the load, 2.7 x as far
+    as the 12-15 s cycles: the front cleared and a fresh edge loads up, as
+    on the coarse 0.04 m/s record to 228.8 s (docs/validation.md). A
+    normal cycle's drop is then 30-37 % of the record's load range."""
+    rng = np.random.default_rng(seed)
+    t = _time(contact + float(sum(lengths)) + 2.0)
+    x, vx, rate = np.zeros(t.size), np.zeros(t.size), np.zeros(t.size)
+    a = contact
+    for length in lengths:
+        rising = (t >= a) & (t < a + loading * length)
+        dropping = (t >= a + loading * length) & (t < a + length)
+        peak = speed * loading * length
+        x[rising] = speed * (t[rising] - a)
+        vx[rising] = speed * (1.0 + 0.01 * rng.standard_normal(int(rising.sum())))
+        s = (t[dropping] - a - loading * length) / ((1.0 - loading) * length)
+        x[dropping] = peak * (1.0 - s)
+        vx[dropping] = -peak / ((1.0 - loading) * length)
+        rate[rising], rate[dropping] = 20.0, 400.0
+        a += length
+    return _carried_pile_history(path, rng, t, x, vx, rate, contact, speed, f_n, "icr_fresh_edges",
+                                 attrs)
+
+
 def frequency_lock_in(path, f_n=0.7, speed=0.1, duration=60.0, seed=2, **attrs):
     """Displacement sinusoid at f_n whose velocity amplitude equals the ice
     speed, so relative_velocity = V (1 - cos) touches zero once per cycle

@@ -283,6 +283,26 @@ class CompliantWindTurbineAt10(unittest.TestCase):
         self.assertTrue(any("its own rate" in c for c in r["regime_caveats"]))
 
 
+class CompliantWindTurbineAt004To229(unittest.TestCase):
+    """validation/cpu_wtfeed_D020_V004_240.h5, the coarse 0.04 m/s run to
+    228.8 s, default window (11.6 s on): cycles of 11-14 s and, twice, a
+    fresh edge loading for 27-30 s to 2.65-2.7 MN. Those two set the load
+    range, so only three drops (29, 62.4, 133 s) swing 40 % of it, a median
+    51.9 s apart, which the verdict printed as its period; the fourteen
+    failure bursts are a median 13.2 s apart (CV 0.49)."""
+
+    def test_the_cycle_is_the_bursts_not_the_fresh_edges(self):
+        r = analyze(os.path.join(VALIDATION, "cpu_wtfeed_D020_V004_240.h5"))[0]
+        c = r["evidence"]["cycles"]
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertEqual(c["count"], 3)
+        self.assertEqual(len(c["failure_burst_times_s"]), 14)
+        self.assertEqual(c["timed_by"], "failure_bursts_irregular")
+        self.assertAlmostEqual(c["failure_burst_period_s"], 13.2, delta=0.3)
+        self.assertIn("14 irregular cycles, a median 13.2 s", r["regime_reason"])
+        self.assertEqual(r["regime_confidence"], "medium")
+
+
 class CompliantWindTurbineAt05PaperSize(unittest.TestCase):
     """validation/gpu_wtfeed_V05_L11.h5 from 2 s: the wind turbine at the
     paper's element size at 0.5 m/s, fed, 20 s on the GPU. The relative

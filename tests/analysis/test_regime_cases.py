@@ -369,5 +369,32 @@ class PartialFailure(_Files):
         self.assertLessEqual(len(cycles.failure_bursts(steady, 1.0 / syn.DT, F_N_WT)), 1)
 
 
+class FreshEdges(_Files):
+    """Twelve saw-tooth cycles of 12-15 s with two long loadings (40 s, to
+    2.7 x the others' load: a fresh edge) among them. The long loadings set
+    the load range, so only their two drops swing 40 % of it; the twelve
+    failure bursts are irregular (CV ~0.5, the two long spacings) but
+    outnumber the drops, a burst in every drop."""
+
+    def test_the_period_is_the_bursts_median_spacing(self):
+        r, _ = analyze(syn.cycles_with_fresh_edges(f"{self.tmp}/edges.h5"))
+        c = r["evidence"]["cycles"]
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertEqual(c["count"], 2)   # the two fresh edges' drops only
+        self.assertGreater(c["failure_burst_cv"], regime.REGULAR_CV)
+        self.assertGreaterEqual(len(c["failure_burst_times_s"]), 11)
+        self.assertEqual(c["timed_by"], "failure_bursts_irregular")
+        # the median spacing of the bursts is a 12-15 s cycle's, not the drops' (~80 s)
+        self.assertGreaterEqual(c["failure_burst_period_s"], 12.0)
+        self.assertLessEqual(c["failure_burst_period_s"], 15.0)
+        self.assertRegex(r["regime_reason"], r"1[12] irregular cycles, a median 1[2-5]\.?\d* s")
+        self.assertTrue(any("failure-burst spacing CV" in text for text in r["regime_caveats"]))
+        self.assertEqual(r["regime_confidence"], "medium")
+
+    def test_regular_bursts_are_not_called_irregular(self):
+        r, _ = analyze(syn.partial_failure_cycles(f"{self.tmp}/partial.h5"))
+        self.assertEqual(r["evidence"]["cycles"]["timed_by"], "failure_bursts")
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -222,7 +222,7 @@ def _analyze(hist, s):
             "coherence_load_failures_at_dominant": evidence.coherence,
             "coherence_load_failures_at_load_frequency": evidence.coherence_load_frequency,
             "contact": _contact_dict(touching),
-            "cycles": _cycles_dict(load_cycles, f_n),
+            "cycles": _cycles_dict(load_cycles, f_n, evidence),
             "window_natural_periods": periods,
             "checks": [{"name": n, "value": v, "outcome": o, "rule": r}
                        for n, v, o, r in verdict.checks],
@@ -243,12 +243,16 @@ def _contact_dict(c):
             "longest_gap_s": c.longest_gap_s}
 
 
-def _cycles_dict(c, f_n):
-    """Load cycles in SI units; times of the peaks in record time."""
+def _cycles_dict(c, f_n, ev):
+    """Load cycles in SI units; times of the peaks in record time. timed_by:
+    what the verdict's cycle count and period are read from (docs/analysis.md
+    section 5)."""
     if c is None:
         return None
     return {
         "count": c.count, "swing_N": c.swing,
+        "timed_by": ("failure_bursts" if ev.cycles_by_bursts else "failure_bursts_irregular"
+                     if ev.cycles_by_irregular_bursts else "drops"),
         "peak_times_s": list(c.peak_times),
         "period_s": c.period, "period_natural_periods": c.period * f_n if c.period else None,
         "period_cv": c.period_cv, "longest_rise_s": c.longest_rise,

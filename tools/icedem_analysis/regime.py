@@ -63,6 +63,14 @@ PERIODIC_ACF = 0.5
 #: the largest excursions of a random load scatter by ~50 % (evidence and an
 #: ICR caveat only; periodicity is the autocorrelation's)
 REGULAR_MIN_DROPS = 3
+#: the failure bursts time the cycles, irregular as they are, when they
+#: outnumber the drops by at least this many and every drop has its burst:
+#: a drop must swing 40 % of the load range, so on a long record whose range
+#: a few large events set (a fresh edge's loading to twice the cycles' load)
+#: only those count as drops, and their spacing is the rare events', not the
+#: cycle's (the coarse 0.04 m/s record to 228.8 s: 3 drops 51.9 s apart
+#: against 14 bursts a median 13.2 s apart)
+BURSTS_OUTNUMBER = 2
 REGULAR_CV = 0.25
 #: lock-in band of the load/response frequency relative to f_n. FLI locks
 #: at or slightly below the natural frequency (ISO 19906 dynamic ice
@@ -203,6 +211,18 @@ class Evidence:
         return not self.regular_cycles and self.regular_bursts
 
     @property
+    def cycles_by_irregular_bursts(self):
+        """The period is the failure bursts' median spacing and the count
+        theirs although they are irregular: the drops are irregular or too
+        few, the bursts outnumber them by BURSTS_OUTNUMBER and every drop has
+        its burst (the drops then are only the largest of the cycles)."""
+        c = self.cycles
+        return (c is not None and not self.regular_cycles and not self.regular_bursts
+                and c.count >= 1 and len(c.burst_times) >= REGULAR_MIN_DROPS
+                and len(c.burst_times) >= c.count + BURSTS_OUTNUMBER
+                and c.burst_period is not None and c.drops_with_burst == c.count)
+
+    @property
     def load_periodic(self):
         """By the autocorrelation only: three or four drops spaced evenly by
         chance are common in a random load low-passed near f_n, so regular
@@ -306,6 +326,8 @@ def _cycle_checks(ev):
         spacing += f", CV {c.burst_cv:.2f}" if c.burst_cv is not None else ""
         outcome = ("regular, a burst in every drop: the cycles by the bursts"
                    if ev.cycles_by_bursts else "regular" if ev.regular_bursts else
+                   f"irregular, but {n} against {c.count} drop(s) and a burst in every drop: "
+                   "the cycles by the bursts' median spacing" if ev.cycles_by_irregular_bursts else
                    "too few" if n < REGULAR_MIN_DROPS else
                    "irregular" if c.burst_cv is None or c.burst_cv > REGULAR_CV else
                    "regular, but not a burst in every drop")
@@ -315,7 +337,8 @@ def _cycle_checks(ev):
                        f"failures averaged over {cycles_mod.BURST_SMOOTHING:g} natural periods "
                        f"reach {cycles_mod.BURST_LEVEL:.0%} of their highest and "
                        f"{cycles_mod.BURST_OVER_MEDIAN:g} x their median; regular: >= "
-                       f"{REGULAR_MIN_DROPS}, CV <= {REGULAR_CV}, a burst in every drop"))
+                       f"{REGULAR_MIN_DROPS}, CV <= {REGULAR_CV}, a burst in every drop; irregular ones time "
+                       f"the cycles when they outnumber the drops by {BURSTS_OUTNUMBER}"))
     shape = ("saw-tooth" if c.shape_ratio >= SAWTOOTH_RATIO else "not a saw-tooth")
     checks.append(("saw-tooth shape", f"median rise/drop time {c.shape_ratio:.3g}"
                    + (" (partial rises only: a lower bound)" if c.shape_from_partial else ""),
@@ -556,7 +579,8 @@ def _icr(ev, share):
     if c.shape_ratio < SAWTOOTH_RATIO:
         why.append(f"the load rises {c.shape_ratio:.3g} x as long as it drops, not a saw-tooth "
                    f"(>= {SAWTOOTH_RATIO:g})")
-    by_bursts = ev.cycles_by_bursts
+    irregular_bursts = ev.cycles_by_irregular_bursts
+    by_bursts = ev.cycles_by_bursts or irregular_bursts
     period = (c.burst_period if by_bursts else c.period if c.period is not None
               else c.longest_rise)
     count = len(c.burst_times) if by_bursts else c.count
@@ -573,6 +597,10 @@ def _icr(ev, share):
         caveats.append(("two load cycles in the window", MINOR))
     if not by_bursts and c.period_cv is not None and c.period_cv > REGULAR_CV:
         caveats.append((f"irregular cycles (spacing CV {c.period_cv:.2f})", MINOR))
+    if irregular_bursts:
+        caveats.append((f"irregular cycles (failure-burst spacing CV {c.burst_cv:.2f}; the period "
+                        f"is their median spacing, the {c.count} load drop(s) of a whole swing "
+                        f"the largest of them)", MINOR))
     if _near_above(share, ICR_MIN_SHARE):
         caveats.append((f"the pile is carried by the ice {_pct(share)} of the time, near the "
                         f"{ICR_MIN_SHARE:.0%} of ICR", MINOR))
@@ -588,7 +616,10 @@ def _icr(ev, share):
     if c.moving_in_rises is not None and c.moving_in_rises < MOVING_IN_RISES:
         caveats.append((f"the pile is carried by the ice only {_pct(c.moving_in_rises)} of the rise time",
                         MINOR))
-    cycle = (f"{count} cycles of {period:.3g} s ({period * f_n:.3g} natural periods) by the "
+    cycle = (f"{count} irregular cycles, a median {period:.3g} s ({period * f_n:.3g} natural "
+             f"periods) apart, by the failure bursts, {c.count} with a load drop of a whole swing"
+             if irregular_bursts else
+             f"{count} cycles of {period:.3g} s ({period * f_n:.3g} natural periods) by the "
              f"failure bursts, {c.count} with a load drop of a whole swing" if by_bursts else
              f"{c.count} cycles of {c.period:.3g} s ({c.period * f_n:.3g} natural periods)"
              if c.period is not None else
