@@ -46,19 +46,54 @@
 # A batch longer than one device call (10 minutes) runs detached, so a run
 # needs no checkpoint to cross calls (a 250 MB checkpoint cannot come back):
 # the device keeps a process that started its own session while the
-# machine stays warm. First call: copy tools/, inputs/ and .devbundle/ to
-# /tmp/repo (the tree is re-sent on every call), then
-#   cd /tmp/repo; OUT=/tmp/val VALIDATION_LIMIT=1440 VALIDATION_RUNS=... \
-#     setsid nohup bash tools/validation-runs.sh > /tmp/val/driver.log 2>&1 < /dev/null &
-#   sleep 570; cp /tmp/val/* $OUT/
-# and the next calls, at once (the machine goes back 30 s after a call):
-#   for i in $(seq 1 115); do grep -q '^batch:' /tmp/val/runs.txt && break; sleep 5; done
-#   cp /tmp/val/* $OUT/
-# VALIDATION_LIMIT must end the batch within the session's device time
-# (30 minutes held, start-up included).
+# machine stays warm (30 s after a call: make the next call at once).
+#   VALIDATION_RUNS=... VALIDATION_LIMIT=1440 bash tools/validation-runs.sh start   # first call
+#   bash tools/validation-runs.sh wait                                           # next calls
+# `start` copies what the batch reads (tools, inputs, tests/cases and the
+# bundle; the tree is re-sent on every call) to /tmp/validation-repo,
+# starts the batch there with setsid, its OUT /tmp/validation-keep; `start`
+# and `wait` then wait until the batch ends or VALIDATION_WAIT seconds
+# (default 570) pass, and copy its histories, runs.txt and the runs' logs
+# to $OUT. VALIDATION_LIMIT must end the batch within the session's device
+# time (30 minutes held, the machine's start included).
 set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$here"
+
+keep=/tmp/validation-keep
+# collect: waits for the detached batch (its runs.txt's last line) at most
+# VALIDATION_WAIT seconds, then copies what it has written to $OUT.
+collect() {
+  local out="${OUT:-/tmp/validation-out}" waited=0 wait_s="${VALIDATION_WAIT:-570}"
+  mkdir -p "$out"
+  while [ "$waited" -lt "$wait_s" ] && ! grep -q '^batch:' "$keep/runs.txt" 2>/dev/null; do
+    sleep 5; waited=$((waited + 5))
+  done
+  cp "$keep"/*.h5 "$keep"/runs.txt "$keep"/driver.log "$out"/ 2>/dev/null
+  cp "${VALIDATION_WORK:-/tmp/validation-work}"/*.log "$out"/ 2>/dev/null
+  grep -q '^batch:' "$keep/runs.txt" 2>/dev/null && echo "batch finished" || echo "batch still running"
+  cat "$keep/runs.txt" 2>/dev/null
+  for f in "${VALIDATION_WORK:-/tmp/validation-work}"/*.log; do
+    [ -f "$f" ] && { echo "--- $f"; grep -E '^t = ' "$f" | tail -n 1; }
+  done
+  return 0
+}
+case "${1:-}" in
+  start)
+    rm -rf /tmp/validation-repo "$keep"
+    mkdir -p /tmp/validation-repo/tests "$keep"
+    cp -r tools inputs /tmp/validation-repo/
+    cp -r tests/cases /tmp/validation-repo/tests/
+    [ -d .devbundle ] && cp -r .devbundle /tmp/validation-repo/
+    OUT="$keep" setsid nohup bash /tmp/validation-repo/tools/validation-runs.sh \
+      > "$keep/driver.log" 2>&1 < /dev/null &
+    sleep 5
+    collect
+    exit 0 ;;
+  wait) collect; exit 0 ;;
+  "") ;;
+  *) echo "usage: $0 [start|wait] (no argument: run the batch here, in the foreground)" >&2; exit 2 ;;
+esac
 OUT="${OUT:-/tmp/validation-out}"
 work="${VALIDATION_WORK:-/tmp/validation-work}"
 mkdir -p "$OUT" "$work"
