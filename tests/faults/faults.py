@@ -144,8 +144,13 @@ def info():
 
 
 def exit_status(out):
-    with open(os.path.join(out, "exit_status")) as f:
-        return f.read()
+    """OUT/exit_status, or a note that there is none (the ranks were killed
+    before they could write it): the caller's check then fails with it."""
+    try:
+        with open(os.path.join(out, "exit_status")) as f:
+            return f.read()
+    except FileNotFoundError:
+        return "(no exit_status)"
 
 
 # ---------------------------------------------------------------------------
@@ -481,9 +486,16 @@ def scenario_signals():
         fail("after SIGKILL 4.5 s into the run: %d history rows on disk" % n)
     print("SIGKILL after 4.5 s: %d history rows on disk, each the reference's" % n)
     # SIGTERM to mpirun: the ranks checkpoint and exit 3; exit_status says so
-    # whatever mpirun itself returns.
+    # whatever mpirun itself returns. Open MPI's mpirun sends SIGKILL
+    # odls_base_sigkill_timeout seconds after the SIGTERM it forwards (1 s
+    # by default): on a loaded machine the ranks had not reached their
+    # checkpoint by then (seen with both cores busy: no exit_status). The
+    # wait is fixed, mpirun exits after it however soon the ranks do, so
+    # 10 s here: what docs/output-format.md ("Signals") tells a user who
+    # signals mpirun with SIGTERM (SIGUSR1, below, needs nothing).
     out = os.path.join(w, "mpirun")
-    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", LONG], np_=2)
+    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", LONG], np_=2,
+              extra_env={"OMPI_MCA_odls_base_sigkill_timeout": "10"})
     wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
     time.sleep(1.0)
     p.send_signal(signal.SIGTERM)
@@ -495,6 +507,18 @@ def scenario_signals():
     run(["restart", out, "--quiet"], np_=2)
     same_history(ref, os.path.join(out, "history.h5"), "restart after SIGTERM to mpirun")
     print("restart after SIGTERM to mpirun: bit for bit")
+    # SIGUSR1 to mpirun: forwarded to the ranks and never followed by a
+    # SIGKILL, so it needs no setting (the advice for an mpirun run).
+    out = os.path.join(w, "usr1")
+    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", LONG], np_=2)
+    wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
+    time.sleep(1.0)
+    p.send_signal(signal.SIGUSR1)
+    so, se = p.communicate(timeout=120)
+    status = exit_status(out)
+    if not status.startswith("3 ") or len(checkpoints(out)) != 1:
+        fail("SIGUSR1 to mpirun: exit_status %r, checkpoints %s\n%s" % (status, checkpoints(out), se))
+    print("SIGUSR1 to mpirun (2 ranks): mpirun exit %d, exit_status %r" % (p.returncode, status.strip()))
 
 
 # ---------------------------------------------------------------------------
