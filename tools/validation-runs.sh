@@ -69,7 +69,9 @@ collect() {
   while [ "$waited" -lt "$wait_s" ] && ! grep -q '^batch:' "$keep/runs.txt" 2>/dev/null; do
     sleep 5; waited=$((waited + 5))
   done
-  cp "$keep"/*.h5 "$keep"/runs.txt "$keep"/driver.log "$out"/ 2>/dev/null
+  # (a device call brings back 8 files: the histories, runs.txt and the
+  # runs' logs; driver.log, the batch's stdout, repeats runs.txt)
+  cp "$keep"/*.h5 "$keep"/runs.txt "$out"/ 2>/dev/null
   cp "${VALIDATION_WORK:-/tmp/validation-work}"/*.log "$out"/ 2>/dev/null
   grep -q '^batch:' "$keep/runs.txt" 2>/dev/null && echo "batch finished" || echo "batch still running"
   cat "$keep/runs.txt" 2>/dev/null
