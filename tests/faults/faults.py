@@ -40,6 +40,11 @@ END = 0.02  # [s] of tiny.toml: contact at ~0.011 s, bond failures from ~0.013 s
 # Runs that a fault must meet still stepping, however fast the machine: the
 # fault comes ~1 s after a mark (a file appearing), the run lasts far longer.
 LONG = 0.15  # 0.05 s finished within the second on 2 ranks after the 2026-12-17 speed-ups
+# The runs a signal stops are asked for 2.0 s (a minute of a quiet core) so
+# that the signal lands before their end whatever the machine's load: at
+# LONG, a quiet 2-rank run finished 1 s after its history appeared, before
+# the SIGTERM sent then. Their restarts stop at LONG, the reference's end.
+SIGNALLED = "2.0"
 
 
 def fail(msg):
@@ -136,6 +141,19 @@ def reference(w, extra=(), end=END):
     ref = os.path.join(w, "ref")
     run(["run", ARGS.case, "--out", ref, "--quiet", "--end-time", end] + list(extra))
     return os.path.join(ref, "history.h5")
+
+
+def restart_matches(ref, out, what, np_=1):
+    """Restarts the signalled run `out` to LONG and compares it with the
+    reference: bit for bit where its checkpoint lies before LONG, else (the
+    signal came after LONG) its rows as far as the reference goes. Says
+    which."""
+    if history(os.path.join(out, "history.h5"))["time"][-1] >= float(LONG):
+        prefix_of(ref, os.path.join(out, "history.h5"), what)
+        return "%s: stopped after %s s, its rows the reference's" % (what, LONG)
+    run(["restart", out, "--quiet", "--end-time", LONG], np_=np_)
+    same_history(ref, os.path.join(out, "history.h5"), what)
+    return "%s: bit for bit" % what
 
 
 def info():
@@ -459,7 +477,7 @@ def scenario_signals():
     ref = reference(w, end=LONG)
     # SIGINT (Ctrl-C): as SIGTERM, a checkpoint and exit 3.
     out = os.path.join(w, "int")
-    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", LONG])
+    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", SIGNALLED])
     wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
     time.sleep(0.5)
     p.send_signal(signal.SIGINT)
@@ -469,9 +487,7 @@ def scenario_signals():
              % (p.returncode, checkpoints(out), so, se))
     if not exit_status(out).startswith("3 "):
         fail("exit_status after SIGINT: " + exit_status(out))
-    run(["restart", out, "--quiet"])
-    same_history(ref, os.path.join(out, "history.h5"), "restart after SIGINT")
-    print("SIGINT: checkpoint, exit 3, restart bit for bit")
+    print("SIGINT: checkpoint, exit 3; " + restart_matches(ref, out, "restart"))
     # Rows reach the disk every few seconds of wall time: after a SIGKILL
     # 4.5 s into the run, the file is readable and holds rows (256-row
     # buffering held none).
@@ -494,23 +510,23 @@ def scenario_signals():
     # 10 s here: what docs/output-format.md ("Signals") tells a user who
     # signals mpirun with SIGTERM (SIGUSR1, below, needs nothing).
     out = os.path.join(w, "mpirun")
-    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", LONG], np_=2,
+    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", SIGNALLED], np_=2,
               extra_env={"OMPI_MCA_odls_base_sigkill_timeout": "10"})
     wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
-    time.sleep(1.0)
+    # (mpirun takes seconds to pass SIGTERM on: the ranks step on past LONG
+    # on a quiet machine, so the restart is checked after SIGUSR1 below)
+    time.sleep(0.1)
     p.send_signal(signal.SIGTERM)
     so, se = p.communicate(timeout=120)
     status = exit_status(out)
     if not status.startswith("3 ") or len(checkpoints(out)) != 1:
         fail("SIGTERM to mpirun: exit_status %r, checkpoints %s\n%s" % (status, checkpoints(out), se))
+    prefix_of(ref, os.path.join(out, "history.h5"), "the history after SIGTERM to mpirun")
     print("SIGTERM to mpirun (2 ranks): mpirun exit %d, exit_status %r" % (p.returncode, status.strip()))
-    run(["restart", out, "--quiet"], np_=2)
-    same_history(ref, os.path.join(out, "history.h5"), "restart after SIGTERM to mpirun")
-    print("restart after SIGTERM to mpirun: bit for bit")
     # SIGUSR1 to mpirun: forwarded to the ranks and never followed by a
     # SIGKILL, so it needs no setting (the advice for an mpirun run).
     out = os.path.join(w, "usr1")
-    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", LONG], np_=2)
+    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", SIGNALLED], np_=2)
     wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
     time.sleep(1.0)
     p.send_signal(signal.SIGUSR1)
@@ -519,6 +535,7 @@ def scenario_signals():
     if not status.startswith("3 ") or len(checkpoints(out)) != 1:
         fail("SIGUSR1 to mpirun: exit_status %r, checkpoints %s\n%s" % (status, checkpoints(out), se))
     print("SIGUSR1 to mpirun (2 ranks): mpirun exit %d, exit_status %r" % (p.returncode, status.strip()))
+    print(restart_matches(ref, out, "restart on 2 ranks after SIGUSR1 to mpirun", np_=2))
 
 
 # ---------------------------------------------------------------------------
