@@ -472,6 +472,25 @@ def scenario_inputs():
 # Signals and the history's flushing
 
 
+def signal_mpirun(w, name, sig, after, extra_env=None):
+    """A 2-rank run under mpirun sent `sig` `after` seconds into its
+    stepping: it must leave one checkpoint and exit_status 3. Returns its
+    folder."""
+    out = os.path.join(w, name)
+    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", SIGNALLED], np_=2,
+              extra_env=extra_env)
+    wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
+    time.sleep(after)
+    p.send_signal(sig)
+    so, se = p.communicate(timeout=120)
+    status = exit_status(out)
+    what = "%s to mpirun" % signal.Signals(sig).name
+    if not status.startswith("3 ") or len(checkpoints(out)) != 1:
+        fail("%s: exit_status %r, checkpoints %s\n%s" % (what, status, checkpoints(out), se))
+    print("%s (2 ranks): mpirun exit %d, exit_status %r" % (what, p.returncode, status.strip()))
+    return out
+
+
 def scenario_signals():
     w = fresh("signals")
     ref = reference(w, end=LONG)
@@ -509,32 +528,14 @@ def scenario_signals():
     # wait is fixed, mpirun exits after it however soon the ranks do, so
     # 10 s here: what docs/output-format.md ("Signals") tells a user who
     # signals mpirun with SIGTERM (SIGUSR1, below, needs nothing).
-    out = os.path.join(w, "mpirun")
-    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", SIGNALLED], np_=2,
-              extra_env={"OMPI_MCA_odls_base_sigkill_timeout": "10"})
-    wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
+    out = signal_mpirun(w, "mpirun", signal.SIGTERM, 0.1,
+                        {"OMPI_MCA_odls_base_sigkill_timeout": "10"})
     # (mpirun takes seconds to pass SIGTERM on: the ranks step on past LONG
     # on a quiet machine, so the restart is checked after SIGUSR1 below)
-    time.sleep(0.1)
-    p.send_signal(signal.SIGTERM)
-    so, se = p.communicate(timeout=120)
-    status = exit_status(out)
-    if not status.startswith("3 ") or len(checkpoints(out)) != 1:
-        fail("SIGTERM to mpirun: exit_status %r, checkpoints %s\n%s" % (status, checkpoints(out), se))
     prefix_of(ref, os.path.join(out, "history.h5"), "the history after SIGTERM to mpirun")
-    print("SIGTERM to mpirun (2 ranks): mpirun exit %d, exit_status %r" % (p.returncode, status.strip()))
     # SIGUSR1 to mpirun: forwarded to the ranks and never followed by a
     # SIGKILL, so it needs no setting (the advice for an mpirun run).
-    out = os.path.join(w, "usr1")
-    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", SIGNALLED], np_=2)
-    wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
-    time.sleep(1.0)
-    p.send_signal(signal.SIGUSR1)
-    so, se = p.communicate(timeout=120)
-    status = exit_status(out)
-    if not status.startswith("3 ") or len(checkpoints(out)) != 1:
-        fail("SIGUSR1 to mpirun: exit_status %r, checkpoints %s\n%s" % (status, checkpoints(out), se))
-    print("SIGUSR1 to mpirun (2 ranks): mpirun exit %d, exit_status %r" % (p.returncode, status.strip()))
+    out = signal_mpirun(w, "usr1", signal.SIGUSR1, 1.0)
     print(restart_matches(ref, out, "restart on 2 ranks after SIGUSR1 to mpirun", np_=2))
 
 
