@@ -250,6 +250,14 @@ add_test(NAME slurm_jobs
 set_tests_properties(slurm_jobs PROPERTIES LABELS slurm PROCESSORS 2 SKIP_RETURN_CODE 77 TIMEOUT 900
                      ENVIRONMENT OMP_NUM_THREADS=1)
 
+# tools/validation-runs.sh start|wait (the detached batch of the GPU
+# machine) on the CPU backend: the run outlives the shell that started it
+# and its whole history is collected after its end.
+add_test(NAME tools_validation_batch
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/validation_batch.sh ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:icedem> ${CMAKE_CURRENT_BINARY_DIR}/validation_batch)
+set_tests_properties(tools_validation_batch PROPERTIES LABELS tools PROCESSORS 1 TIMEOUT 300)
+
 # tools/icedem-render on a tiny run: the matplotlib path always, the ParaView
 # path where pvpython and Xvfb are installed (skipped, 77, otherwise).
 foreach(backend matplotlib paraview)

@@ -50,8 +50,9 @@
 #   VALIDATION_RUNS=... VALIDATION_LIMIT=1440 bash tools/validation-runs.sh start   # first call
 #   bash tools/validation-runs.sh wait                                           # next calls
 # `start` copies what the batch reads (tools, inputs, tests/cases and the
-# bundle; the tree is re-sent on every call) to /tmp/validation-repo,
-# starts the batch there with setsid, its OUT /tmp/validation-keep; `start`
+# bundle; the tree is re-sent on every call) to VALIDATION_COPY (default
+# /tmp/validation-repo), starts the batch there with setsid, its OUT
+# VALIDATION_KEEP (/tmp/validation-keep); `start`
 # and `wait` then wait until the batch ends or VALIDATION_WAIT seconds
 # (default 570) pass, and copy its histories, runs.txt and the runs' logs
 # to $OUT. VALIDATION_LIMIT must end the batch within the session's device
@@ -60,7 +61,8 @@ set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$here"
 
-keep=/tmp/validation-keep
+keep="${VALIDATION_KEEP:-/tmp/validation-keep}"     # the detached batch's OUT
+copy="${VALIDATION_COPY:-/tmp/validation-repo}"     # what it reads, copied
 # collect: waits for the detached batch (its runs.txt's last line) at most
 # VALIDATION_WAIT seconds, then copies what it has written to $OUT.
 collect() {
@@ -82,12 +84,12 @@ collect() {
 }
 case "${1:-}" in
   start)
-    rm -rf /tmp/validation-repo "$keep"
-    mkdir -p /tmp/validation-repo/tests "$keep"
-    cp -r tools inputs /tmp/validation-repo/
-    cp -r tests/cases /tmp/validation-repo/tests/
-    [ -d .devbundle ] && cp -r .devbundle /tmp/validation-repo/
-    OUT="$keep" setsid nohup bash /tmp/validation-repo/tools/validation-runs.sh \
+    rm -rf "$copy" "$keep"
+    mkdir -p "$copy/tests" "$keep"
+    cp -r tools inputs "$copy"/
+    cp -r tests/cases "$copy/tests/"
+    [ -d .devbundle ] && cp -r .devbundle "$copy"/
+    OUT="$keep" setsid nohup bash "$copy/tools/validation-runs.sh" \
       > "$keep/driver.log" 2>&1 < /dev/null &
     sleep 5
     collect
