@@ -61,23 +61,25 @@ set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$here"
 
+OUT="${OUT:-/tmp/validation-out}"
+work="${VALIDATION_WORK:-/tmp/validation-work}"
 keep="${VALIDATION_KEEP:-/tmp/validation-keep}"     # the detached batch's OUT
 copy="${VALIDATION_COPY:-/tmp/validation-repo}"     # what it reads, copied
 # collect: waits for the detached batch (its runs.txt's last line) at most
 # VALIDATION_WAIT seconds, then copies what it has written to $OUT.
 collect() {
-  local out="${OUT:-/tmp/validation-out}" waited=0 wait_s="${VALIDATION_WAIT:-570}"
-  mkdir -p "$out"
+  local waited=0 wait_s="${VALIDATION_WAIT:-570}"
+  mkdir -p "$OUT"
   while [ "$waited" -lt "$wait_s" ] && ! grep -q '^batch:' "$keep/runs.txt" 2>/dev/null; do
     sleep 5; waited=$((waited + 5))
   done
   # (a device call brings back 8 files: the histories, runs.txt and the
   # runs' logs; driver.log, the batch's stdout, repeats runs.txt)
-  cp "$keep"/*.h5 "$keep"/runs.txt "$out"/ 2>/dev/null
-  cp "${VALIDATION_WORK:-/tmp/validation-work}"/*.log "$out"/ 2>/dev/null
+  cp "$keep"/*.h5 "$keep"/runs.txt "$OUT"/ 2>/dev/null
+  cp "$work"/*.log "$OUT"/ 2>/dev/null
   grep -q '^batch:' "$keep/runs.txt" 2>/dev/null && echo "batch finished" || echo "batch still running"
   cat "$keep/runs.txt" 2>/dev/null
-  for f in "${VALIDATION_WORK:-/tmp/validation-work}"/*.log; do
+  for f in "$work"/*.log; do
     [ -f "$f" ] && { echo "--- $f"; grep -E '^t = ' "$f" | tail -n 1; }
   done
   return 0
@@ -98,8 +100,6 @@ case "${1:-}" in
   "") ;;
   *) echo "usage: $0 [start|wait] (no argument: run the batch here, in the foreground)" >&2; exit 2 ;;
 esac
-OUT="${OUT:-/tmp/validation-out}"
-work="${VALIDATION_WORK:-/tmp/validation-work}"
 mkdir -p "$OUT" "$work"
 backend="${VALIDATION_BACKEND:-cuda}"
 limit_all="${VALIDATION_LIMIT:-560}"

@@ -472,22 +472,24 @@ def scenario_inputs():
 # Signals and the history's flushing
 
 
-def signal_mpirun(w, name, sig, after, extra_env=None):
-    """A 2-rank run under mpirun sent `sig` `after` seconds into its
-    stepping: it must leave one checkpoint and exit_status 3. Returns its
-    folder."""
+def signalled_run(w, name, sig, after, np_=2, extra_env=None):
+    """A run sent `sig` `after` seconds into its stepping (on 2 ranks, to
+    mpirun; on 1, to icedem itself, which must then exit 3): it must leave
+    one checkpoint and exit_status 3. Returns its folder."""
     out = os.path.join(w, name)
-    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", SIGNALLED], np_=2,
+    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", SIGNALLED], np_=np_,
               extra_env=extra_env)
     wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
     time.sleep(after)
     p.send_signal(sig)
     so, se = p.communicate(timeout=120)
     status = exit_status(out)
-    what = "%s to mpirun" % signal.Signals(sig).name
+    what = signal.Signals(sig).name + (" to mpirun" if np_ > 1 else "")
+    if np_ == 1 and p.returncode != 3:
+        fail("%s: exit %d (expected 3)\n%s\n%s" % (what, p.returncode, so, se))
     if not status.startswith("3 ") or len(checkpoints(out)) != 1:
         fail("%s: exit_status %r, checkpoints %s\n%s" % (what, status, checkpoints(out), se))
-    print("%s (2 ranks): mpirun exit %d, exit_status %r" % (what, p.returncode, status.strip()))
+    print("%s (%d rank(s)): exit %d, exit_status %r" % (what, np_, p.returncode, status.strip()))
     return out
 
 
@@ -495,18 +497,8 @@ def scenario_signals():
     w = fresh("signals")
     ref = reference(w, end=LONG)
     # SIGINT (Ctrl-C): as SIGTERM, a checkpoint and exit 3.
-    out = os.path.join(w, "int")
-    p = start(["run", ARGS.case, "--out", out, "--quiet", "--end-time", SIGNALLED])
-    wait_for(os.path.join(out, "history.h5"), p, "it started stepping")
-    time.sleep(0.5)
-    p.send_signal(signal.SIGINT)
-    so, se = p.communicate(timeout=120)
-    if p.returncode != 3 or len(checkpoints(out)) != 1:
-        fail("SIGINT: exit %d, checkpoints %s (expected 3 and one)\n%s\n%s"
-             % (p.returncode, checkpoints(out), so, se))
-    if not exit_status(out).startswith("3 "):
-        fail("exit_status after SIGINT: " + exit_status(out))
-    print("SIGINT: checkpoint, exit 3; " + restart_matches(ref, out, "restart"))
+    out = signalled_run(w, "int", signal.SIGINT, 0.5, np_=1)
+    print(restart_matches(ref, out, "restart after SIGINT"))
     # Rows reach the disk every few seconds of wall time: after a SIGKILL
     # 4.5 s into the run, the file is readable and holds rows (256-row
     # buffering held none).
@@ -528,14 +520,14 @@ def scenario_signals():
     # wait is fixed, mpirun exits after it however soon the ranks do, so
     # 10 s here: what docs/output-format.md ("Signals") tells a user who
     # signals mpirun with SIGTERM (SIGUSR1, below, needs nothing).
-    out = signal_mpirun(w, "mpirun", signal.SIGTERM, 0.1,
-                        {"OMPI_MCA_odls_base_sigkill_timeout": "10"})
+    out = signalled_run(w, "mpirun", signal.SIGTERM, 0.1,
+                        extra_env={"OMPI_MCA_odls_base_sigkill_timeout": "10"})
     # (mpirun takes seconds to pass SIGTERM on: the ranks step on past LONG
     # on a quiet machine, so the restart is checked after SIGUSR1 below)
     prefix_of(ref, os.path.join(out, "history.h5"), "the history after SIGTERM to mpirun")
     # SIGUSR1 to mpirun: forwarded to the ranks and never followed by a
     # SIGKILL, so it needs no setting (the advice for an mpirun run).
-    out = signal_mpirun(w, "usr1", signal.SIGUSR1, 1.0)
+    out = signalled_run(w, "usr1", signal.SIGUSR1, 1.0)
     print(restart_matches(ref, out, "restart on 2 ranks after SIGUSR1 to mpirun", np_=2))
 
 

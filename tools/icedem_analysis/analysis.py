@@ -251,8 +251,7 @@ def _cycles_dict(c, f_n, ev):
         return None
     return {
         "count": c.count, "swing_N": c.swing,
-        "timed_by": ("failure_bursts" if ev.cycles_by_bursts else "failure_bursts_irregular"
-                     if ev.cycles_by_irregular_bursts else "drops"),
+        "timed_by": ev.cycles_timed_by,
         "peak_times_s": list(c.peak_times),
         "period_s": c.period, "period_natural_periods": c.period * f_n if c.period else None,
         "period_cv": c.period_cv, "longest_rise_s": c.longest_rise,

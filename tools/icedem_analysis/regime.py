@@ -223,6 +223,13 @@ class Evidence:
                 and c.burst_period is not None and c.drops_with_burst == c.count)
 
     @property
+    def cycles_timed_by(self):
+        """What the verdict's cycle count and period are read from: "drops",
+        "failure_bursts" (regular bursts) or "failure_bursts_irregular"."""
+        return ("failure_bursts" if self.cycles_by_bursts else "failure_bursts_irregular"
+                if self.cycles_by_irregular_bursts else "drops")
+
+    @property
     def load_periodic(self):
         """By the autocorrelation only: three or four drops spaced evenly by
         chance are common in a random load low-passed near f_n, so regular
@@ -579,8 +586,8 @@ def _icr(ev, share):
     if c.shape_ratio < SAWTOOTH_RATIO:
         why.append(f"the load rises {c.shape_ratio:.3g} x as long as it drops, not a saw-tooth "
                    f"(>= {SAWTOOTH_RATIO:g})")
-    irregular_bursts = ev.cycles_by_irregular_bursts
-    by_bursts = ev.cycles_by_bursts or irregular_bursts
+    irregular_bursts = ev.cycles_timed_by == "failure_bursts_irregular"
+    by_bursts = ev.cycles_timed_by != "drops"
     period = (c.burst_period if by_bursts else c.period if c.period is not None
               else c.longest_rise)
     count = len(c.burst_times) if by_bursts else c.count
