@@ -199,9 +199,17 @@ class RuleOrder(unittest.TestCase):
         slow = saw_tooth_cycles(period=2.0)
         self.assertEqual(classify(self.evidence(load_period=2.0, dominant_frequency=0.5,
                                                 cycles=slow)).regime, regime.ICR)
-        # same, but moving with the ice only 10 %: neither rule
+        # same, but moving with the ice only 10 %: ICR in episodes (the saw-tooth
+        # drops burst; ICR_EPISODES_MIN_SHARE), said in the reason and a caveat
+        episodes = classify(self.evidence(load_period=2.0, dominant_frequency=0.5, cycles=slow,
+                                          moving_with_ice=0.1))
+        self.assertEqual(episodes.regime, regime.ICR)
+        self.assertIn("in episodes", episodes.reason)
+        self.assertTrue(any("episodes" in text for text, _ in episodes.caveats))
+        # just under the episodes' share: neither rule
         self.assertEqual(classify(self.evidence(load_period=2.0, dominant_frequency=0.5, cycles=slow,
-                                                moving_with_ice=0.1)).regime, regime.INDETERMINATE)
+                                                moving_with_ice=0.099)).regime,
+                         regime.INDETERMINATE)
         # the same cycles rising as fast as they drop are no saw-tooth: not ICR
         self.assertEqual(classify(self.evidence(load_period=2.0, dominant_frequency=0.5,
                                                 cycles=saw_tooth_cycles(period=2.0, shape=1.9))

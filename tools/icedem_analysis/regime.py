@@ -90,6 +90,16 @@ FLI_MIN_SHARE = 0.05
 #: most of the cycle (the paper's Fig. 15: 5.5 s of an 8.5 s cycle); random
 #: crushing keeps the relative velocity near V (0 % in the paper at 0.2 m/s)
 ICR_MIN_SHARE = 0.20
+#: ICR in episodes: carried at least this share (but less than ICR_MIN_SHARE)
+#: with saw-tooth drops whose failures burst in them is intermittent crushing
+#: for part of the window and random crushing between (the transition from
+#: ICR to CBR). Random crushing carries the pile ~0 % of the time (0.0 % in
+#: icedem's 0.2, 0.5 and 1.0 m/s records, the paper's 0.2 m/s), an ICR cycle
+#: most of its loading (the paper's Fig. 15: 5.5 s of 8.5 s); half of ICR's
+#: share means ICR cycles fill at least about a sixth of the window
+#: (icedem's 0.1 m/s record: 18.7 %, two cycles of 24-31 s around a
+#: stretch of random crushing)
+ICR_EPISODES_MIN_SHARE = 0.10
 #: saw-tooth: the load rises (10 -> 90 %) at least this many times slower
 #: than it drops (90 -> 10 %); a sinusoid or a symmetric triangle gives 1,
 #: the paper's cycle (Fig. 15) about 3 (rise 216-222 s, drop within ~2 s)
@@ -577,9 +587,13 @@ def _icr(ev, share):
     c = ev.cycles
     f_n = ev.natural_frequency
     why = []
-    if share is None or share < ICR_MIN_SHARE:
+    episodes = (share is not None and ICR_EPISODES_MIN_SHARE <= share < ICR_MIN_SHARE
+                and _saw_tooth_bursts(ev) is not None)
+    if (share is None or share < ICR_MIN_SHARE) and not episodes:
         why.append(f"the pile is carried by the ice {_pct(share)} of the time (ICR needs "
-                   f"{ICR_MIN_SHARE:.0%})")
+                   f"{ICR_MIN_SHARE:.0%}"
+                   + (f", or {ICR_EPISODES_MIN_SHARE:.0%} with saw-tooth drops that burst)"
+                      if share is not None and share >= ICR_EPISODES_MIN_SHARE else ")"))
     if c is None or c.count == 0:
         why.append("no load drop in the window (a load still building up: run longer)")
         return None, why
@@ -608,7 +622,11 @@ def _icr(ev, share):
         caveats.append((f"irregular cycles (failure-burst spacing CV {c.burst_cv:.2f}; the period "
                         f"is their median spacing, the {c.count} load drop(s) of a whole swing "
                         f"the largest of them)", MINOR))
-    if _near_above(share, ICR_MIN_SHARE):
+    if episodes:
+        caveats.append((f"the pile is carried by the ice only {_pct(share)} of the window (ICR "
+                        f"{ICR_MIN_SHARE:.0%}): the saw-tooth cycles come in episodes, random "
+                        "crushing between them (the transition to continuous crushing)", MINOR))
+    elif _near_above(share, ICR_MIN_SHARE):
         caveats.append((f"the pile is carried by the ice {_pct(share)} of the time, near the "
                         f"{ICR_MIN_SHARE:.0%} of ICR", MINOR))
     if _near_above(c.shape_ratio, SAWTOOTH_RATIO) or c.shape_from_partial:
@@ -638,4 +656,6 @@ def _icr(ev, share):
                    f"pile carried by the ice {_pct(share)} of the window"
                    + (f" and {_pct(c.moving_in_rises)} of the rise time" if c.moving_in_rises
                       is not None else "")
-                   + f"{burst}: intermittent crushing", [], caveats), []
+                   + f"{burst}: intermittent crushing"
+                   + (" in episodes, continuous crushing between them" if episodes else ""),
+                   [], caveats), []
