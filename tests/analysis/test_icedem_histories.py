@@ -327,6 +327,72 @@ class CompliantWindTurbineAt05PaperSize(unittest.TestCase):
                                delta=ev["psd_bin_width_hz"])
 
 
+class CompliantWindTurbineAt01PaperSize(unittest.TestCase):
+    """validation/gpu_wtfeed_V01_L11.h5 from 2 s: the wind turbine at the
+    paper's element size at 0.1 m/s, fed, 40 s on the GPU. Two saw-tooth
+    cycles (the load to 1.4 and 1.7 MN over 7 and 19 s with the pile carried
+    by the ice, then a failure burst, the load falling in ~2.5 s and the
+    pile springing back 700 mm) around a stretch of random crushing
+    (10-25 s): the pile carried 18.7 % of the window, below ICR's 20 %, so
+    before the episodes rule this record was `indeterminate`."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.r = analyze(os.path.join(VALIDATION, "gpu_wtfeed_V01_L11.h5"),
+                        Settings(t_from=2.0))[0]
+
+    def test_intermittent_crushing_in_episodes(self):
+        r = self.r
+        ev = r["evidence"]
+        c = ev["cycles"]
+        self.assertEqual(r["regime"], regime.ICR)
+        self.assertIn("in episodes, continuous crushing between them", r["regime_reason"])
+        # the share that decides: between the episodes' 10 % and ICR's 20 %
+        self.assertGreaterEqual(ev["carried_by_ice_share"], regime.ICR_EPISODES_MIN_SHARE)
+        self.assertLess(ev["carried_by_ice_share"], regime.ICR_MIN_SHARE)
+        # two drops of a whole swing, 24 s apart, the second after a 19 s rise
+        self.assertEqual(c["count"], 2)
+        self.assertAlmostEqual(c["peak_times_s"][1] - c["peak_times_s"][0], 24.1, delta=0.5)
+        self.assertGreater(c["shape_ratio"], 2 * regime.SAWTOOTH_RATIO)          # 8.0
+        self.assertGreater(c["failure_rate_ratio_drops"], 2 * regime.FAILURE_BURST_RATIO)  # 6.0
+        # caveats: the episodes, the pile carried only 27 % of the rise time: low
+        self.assertEqual(r["regime_confidence"], "low")
+        self.assertTrue(any("episodes" in text for text in r["regime_caveats"]))
+
+
+class CompliantWindTurbineAt02And10PaperSize(unittest.TestCase):
+    """validation/gpu_wtfeed_V02_L11.h5 and gpu_wtfeed_V10_L11.h5 from 2 s:
+    the fed wind turbine at 0.2 and 1.0 m/s, 20 s each on the GPU. Random
+    crushing, the pile never carried (the paper's "relative velocity always
+    greater than zero" at 0.2 m/s). At 0.2 m/s the load turns lateral after
+    14 s (F_y ~100 kN against F_x 30-45 kN, docs/validation.md): the stable
+    crushing stage is 2-14 s."""
+
+    def test_random_crushing_never_carried(self):
+        for name, window in (("gpu_wtfeed_V02_L11.h5", Settings(t_from=2.0, t_to=14.0)),
+                             ("gpu_wtfeed_V02_L11.h5", Settings(t_from=2.0)),
+                             ("gpu_wtfeed_V10_L11.h5", Settings(t_from=2.0))):
+            with self.subTest(name=name, to=window.t_to):
+                r = analyze(os.path.join(VALIDATION, name), window)[0]
+                ev = r["evidence"]
+                self.assertEqual(r["regime"], regime.CBR)
+                self.assertEqual(ev["carried_by_ice_share"], 0.0)
+                self.assertEqual(ev["moving_with_ice_share"], 0.0)
+                self.assertFalse(ev["load_periodic"])
+
+    def test_faster_ice_loads_harder_and_shakes_less(self):
+        # the paper's Fig. 13 from 0.2 to 1.0 m/s: mean load and mean displacement
+        # rise, the amplitude falls (302 -> 589 kN, 127 -> 243 mm, 71 -> 31 mm; the
+        # margins are far outside a rerun's scatter, which is 0: the runs are exact)
+        slow = analyze(os.path.join(VALIDATION, "gpu_wtfeed_V02_L11.h5"),
+                       Settings(t_from=2.0, t_to=14.0))[0]
+        fast = analyze(os.path.join(VALIDATION, "gpu_wtfeed_V10_L11.h5"),
+                       Settings(t_from=2.0))[0]
+        self.assertGreater(fast["load_mean"], 1.5 * slow["load_mean"])
+        self.assertGreater(fast["mean_displacement"], 1.5 * slow["mean_displacement"])
+        self.assertLess(fast["amplitude"], 0.6 * slow["amplitude"])
+
+
 def _binary():
     path = os.environ.get("ICEDEM_BINARY") or os.path.join(syn.REPO, "build", "icedem")
     return path if os.access(path, os.X_OK) else None
