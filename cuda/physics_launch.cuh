@@ -26,14 +26,17 @@ struct PhysicsLaunchers {
   /// Forces of the n particles of `list` (ascending local indices), or of
   /// every owned particle when list is null (n is then ignored).
   /// \param shape  block, grid cap and L1 carveout (ICEDEM_GPU_FORCE_*; docs/gpu.md)
+  /// \param readonly  the read-only arrays through ld.global.nc (read_only_loads.cuh)
   void (*computeForces)(const ParticleView& v, const StepParams& s, const LaunchShape& shape,
-                        const int32_t* list, int n, cudaStream_t st);
+                        bool readonly, const int32_t* list, int n, cudaStream_t st);
   /// The same with __launch_bounds__(128, min_blocks), min_blocks 4, 5 or
   /// 6: at most 128, 102 or 85 registers a thread, for more resident warps
   /// (ICEDEM_GPU_FORCE_BOUNDS; the default, docs/gpu.md). split: the bond
-  /// and the contact half as two kernels (ICEDEM_GPU_FORCE_SPLIT).
+  /// and the contact half as two kernels (ICEDEM_GPU_FORCE_SPLIT); readonly
+  /// (not with split): as computeForces's.
   void (*computeForcesBounded)(const ParticleView& v, const StepParams& s, int min_blocks,
-                               bool split, const int32_t* list, int n, cudaStream_t st);
+                               bool split, bool readonly, const int32_t* list, int n,
+                               cudaStream_t st);
   void (*kick)(const ParticleView& v, const StepParams& s, cudaStream_t st);
   /// One thread: the pile's load over the `*count` particles of `touching`
   /// (count in device memory) and its step (AdvancePile).

@@ -11,6 +11,7 @@
 #include "icedem/kernels/neighbors.hpp"
 #include "icedem/kernels/pile_update.hpp"
 #include "physics_launch.cuh"
+#include "read_only_loads.cuh"
 
 #ifndef ICEDEM_PHYSICS_GETTER
 #error "define ICEDEM_PHYSICS_GETTER and ICEDEM_PHYSICS_NAME before including this file"
@@ -41,12 +42,21 @@ void kickDriftLaunch(const ParticleView& v, const StepParams& s, double speed_mi
 }
 // The whole owned range launches the body itself (no index load); a part
 // (ForcePart) goes through its list.
-void computeForcesLaunch(const ParticleView& v, const StepParams& s, const LaunchShape& shape,
-                         const int32_t* list, int n, cudaStream_t st) {
+template <class Body>
+void plainOver(const ParticleView& v, const Body& body, const LaunchShape& shape,
+               const int32_t* list, int n, cudaStream_t st) {
   if (!list)
-    forEachDevice(v.n_owned, local(ComputeForces{v, s}), st, shape);
+    forEachDevice(v.n_owned, local(body), st, shape);
   else
-    forEachDevice(n, local(OverList<ComputeForces>{list, ComputeForces{v, s}}), st, shape);
+    forEachDevice(n, local(OverList<Body>{list, body}), st, shape);
+}
+// readonly: the read-only arrays through ld.global.nc (read_only_loads.cuh).
+void computeForcesLaunch(const ParticleView& v, const StepParams& s, const LaunchShape& shape,
+                         bool readonly, const int32_t* list, int n, cudaStream_t st) {
+  if (readonly)
+    plainOver(v, ComputeForcesT<ReadOnlyLoads>{v, s}, shape, list, n, st);
+  else
+    plainOver(v, ComputeForces{v, s}, shape, list, n, st);
 }
 template <int MinBlocks, class Body>
 void boundedOver(const ParticleView& v, const Body& body, const int32_t* list, int n,
@@ -58,9 +68,15 @@ void boundedOver(const ParticleView& v, const Body& body, const int32_t* list, i
 }
 // split: the bond half and the contact half as two kernels, in that order
 // on the stream (the same sums, fewer registers each).
+// readonly (never with split: launch_tuning::readKnobs refuses it): the
+// read-only arrays through ld.global.nc (read_only_loads.cuh).
 template <int MinBlocks>
-void forcesBounded(const ParticleView& v, const StepParams& s, bool split, const int32_t* list,
-                   int n, cudaStream_t st) {
+void forcesBounded(const ParticleView& v, const StepParams& s, bool split, bool readonly,
+                   const int32_t* list, int n, cudaStream_t st) {
+  if (readonly) {
+    boundedOver<MinBlocks>(v, ComputeForcesT<ReadOnlyLoads>{v, s}, list, n, st);
+    return;
+  }
   if (!split) {
     boundedOver<MinBlocks>(v, ComputeForces{v, s}, list, n, st);
     return;
@@ -69,16 +85,17 @@ void forcesBounded(const ParticleView& v, const StepParams& s, bool split, const
   boundedOver<MinBlocks>(v, ContactForceSum{v, s}, list, n, st);
 }
 void computeForcesBoundedLaunch(const ParticleView& v, const StepParams& s, int min_blocks,
-                                bool split, const int32_t* list, int n, cudaStream_t st) {
+                                bool split, bool readonly, const int32_t* list, int n,
+                                cudaStream_t st) {
   switch (min_blocks) {
     case 5:
-      forcesBounded<5>(v, s, split, list, n, st);
+      forcesBounded<5>(v, s, split, readonly, list, n, st);
       break;
     case 6:
-      forcesBounded<6>(v, s, split, list, n, st);
+      forcesBounded<6>(v, s, split, readonly, list, n, st);
       break;
     default:
-      forcesBounded<4>(v, s, split, list, n, st);
+      forcesBounded<4>(v, s, split, readonly, list, n, st);
   }
 }
 

@@ -29,15 +29,16 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 std::string ForceShape::name() const {
-  if (bounds > 0) return "lb" + std::to_string(bounds) + (split ? "s" : "");
+  const char* r = readonly ? "r" : "";
+  if (bounds > 0) return "lb" + std::to_string(bounds) + (split ? "s" : "") + r;
   std::string n = "b" + std::to_string(block);
   if (blocks_per_sm != 0 || carveout != -1)
     n += "g" + std::to_string(blocks_per_sm) + "c" + std::to_string(carveout);
-  return n;
+  return n + r;
 }
 
 bool ForceShape::operator==(const ForceShape& o) const {
-  if (bounds != o.bounds) return false;
+  if (bounds != o.bounds || readonly != o.readonly) return false;
   if (bounds > 0) return split == o.split;
   return block == o.block && blocks_per_sm == o.blocks_per_sm && carveout == o.carveout;
 }
@@ -59,11 +60,16 @@ bool validBlock(int b) { return b >= 32 && b <= 1024 && b % 32 == 0; }
 
 }  // namespace
 
-bool parseShapeName(const std::string& name, ForceShape& out) {
+bool parseShapeName(const std::string& whole, ForceShape& out) {
   ForceShape s;
+  // a final "r": the read-only loads (not with a split body: "lb4sr" is no name)
+  std::string name = whole;
+  s.readonly = !name.empty() && name.back() == 'r';
+  if (s.readonly) name.pop_back();
   if (name.rfind("lb", 0) == 0) {
     std::string b = name.substr(2);
     s.split = !b.empty() && b.back() == 's';
+    if (s.split && s.readonly) return false;
     if (s.split) b.pop_back();
     if (b != "4" && b != "5" && b != "6") return false;
     s.bounds = b[0] - '0';
@@ -105,7 +111,9 @@ ForceShape defaultShape() { return ForceShape{}; }
 
 std::vector<ForceShape> candidates() {
   std::vector<ForceShape> c;
-  for (const char* n : {"lb4", "lb5", "lb4s", "lb5s", "lb6s", "b128"}) {
+  // lb4r, b128r: the two fastest of the H100 and H200 (lb4, b128) with the
+  // read-only loads, built 2026-12-25 and not yet measured on a GPU
+  for (const char* n : {"lb4", "lb5", "lb4s", "lb5s", "lb6s", "b128", "lb4r", "b128r"}) {
     ForceShape s;
     parseShapeName(n, s);
     c.push_back(s);
@@ -145,9 +153,9 @@ Knobs readKnobs(const Environment& env) {
   k.cache_path = cachePath(env);
 
   ForceShape s = defaultShape();
-  const char* const shape_vars[] = {"ICEDEM_GPU_FORCE_BOUNDS", "ICEDEM_GPU_FORCE_SPLIT",
-                                    "ICEDEM_GPU_FORCE_BLOCK", "ICEDEM_GPU_FORCE_BLOCKS_PER_SM",
-                                    "ICEDEM_GPU_FORCE_CARVEOUT"};
+  const char* const shape_vars[] = {"ICEDEM_GPU_FORCE_BOUNDS",        "ICEDEM_GPU_FORCE_SPLIT",
+                                    "ICEDEM_GPU_FORCE_READONLY",      "ICEDEM_GPU_FORCE_BLOCK",
+                                    "ICEDEM_GPU_FORCE_BLOCKS_PER_SM", "ICEDEM_GPU_FORCE_CARVEOUT"};
   for (const char* v : shape_vars)
     if (envValue(env, v) && !k.shape_knobs) {
       k.shape_knobs = true;
@@ -168,6 +176,12 @@ Knobs readKnobs(const Environment& env) {
     throw ConfigError("ICEDEM_GPU_FORCE_SPLIT", "\"1\"",
                       "the split kernels have launch bounds: set ICEDEM_GPU_FORCE_BOUNDS to 4, 5 "
                       "or 6, or unset ICEDEM_GPU_FORCE_SPLIT");
+  s.readonly = environmentFlag(env, "ICEDEM_GPU_FORCE_READONLY", false,
+                               "1: the force body's read-only arrays through ld.global.nc");
+  if (s.readonly && s.split)
+    throw ConfigError("ICEDEM_GPU_FORCE_READONLY", "\"1\"",
+                      "the read-only loads have no split variant: unset ICEDEM_GPU_FORCE_SPLIT "
+                      "or ICEDEM_GPU_FORCE_READONLY");
   // The shape without bounds: meaningless with bounds, so an error there
   // rather than a knob that silently does nothing.
   struct Plain {

@@ -205,6 +205,11 @@ if(ICEDEM_CUDA)
   set_tests_properties(gpu_tests_split PROPERTIES LABELS gpu
                        ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_SPLIT=1"
                        SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
+  # The read-only loads (ICEDEM_GPU_FORCE_READONLY, cuda/read_only_loads.cuh).
+  add_test(NAME gpu_tests_readonly COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
+  set_tests_properties(gpu_tests_readonly PROPERTIES LABELS gpu
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1"
+                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
   # 1 rank and 2 ranks on one GPU write the same history, bit for bit.
   add_test(NAME gpu_history_ranks
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gpu/history_ranks.sh $<TARGET_FILE:icedem>
@@ -233,6 +238,10 @@ if(ICEDEM_CUDA)
   add_test(NAME gpu_emulated_split COMMAND gpu_tests_emulated --gtest_filter=CpuVsGpu.*)
   set_tests_properties(gpu_emulated_split PROPERTIES LABELS unit
                        ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_SPLIT=1")
+  # The read-only bodies' plumbing (on the host their loads are plain ones).
+  add_test(NAME gpu_emulated_readonly COMMAND gpu_tests_emulated --gtest_filter=CpuVsGpu.*)
+  set_tests_properties(gpu_emulated_readonly PROPERTIES LABELS unit
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1")
   # Device memory bandwidth (copy kernel): the ceiling for docs/benchmarks.md.
   add_executable(gpu_bandwidth gpu/bandwidth.cu)
   target_compile_options(gpu_bandwidth PRIVATE -Xcompiler=-Wall,-Wextra $<$<BOOL:${ICEDEM_WERROR}>:-Werror=all-warnings>)

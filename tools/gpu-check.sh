@@ -149,6 +149,10 @@ section "gpu tests, 1 rank, the force body as two kernels (ICEDEM_GPU_FORCE_SPLI
 ICEDEM_GPU_FORCE_SPLIT=1 limit 60 mpirun -np 1 -x ICEDEM_GPU_FORCE_SPLIT -x ICEDEM_SOURCE_DIR "$gpu_tests" --gtest_color=no --gtest_filter='CpuVsGpu.*' 2>&1 | tee "$work/tests_split.txt"
 rc=${PIPESTATUS[0]}
 note "gpu tests np1 (split force kernels): $([ "$rc" = 0 ] && echo PASS || echo "FAIL rc=$rc")"
+section "gpu tests, 1 rank, the read-only loads (ICEDEM_GPU_FORCE_READONLY=1: ld.global.nc)"
+ICEDEM_GPU_FORCE_READONLY=1 limit 60 mpirun -np 1 -x ICEDEM_GPU_FORCE_READONLY -x ICEDEM_SOURCE_DIR "$gpu_tests" --gtest_color=no --gtest_filter='CpuVsGpu.*' 2>&1 | tee "$work/tests_readonly.txt"
+rc=${PIPESTATUS[0]}
+note "gpu tests np1 (read-only loads): $([ "$rc" = 0 ] && echo PASS || echo "FAIL rc=$rc")"
 
 fi
 
@@ -193,13 +197,15 @@ section "benchmarks on the GPU (double precision): force-kernel launch shapes"
 # kernel with __launch_bounds__(128, BOUNDS) (the rest is not used); 4s, 5s,
 # 6s: the same split in a bond and a contact kernel; 0: no bounds, BLOCK
 # threads, at most BLOCKS_PER_SM blocks per SM (0 = no cap), CARVEOUT
-# percent (-1 = the driver's).
-shapes="${GPU_CHECK_SHAPES:-lb4:4 lb5:5 lb4s:4s lb5s:5s lb6s:6s b128:0:128:0:-1}"
+# percent (-1 = the driver's); a final r (4r, 0r): the read-only loads
+# (ICEDEM_GPU_FORCE_READONLY=1).
+shapes="${GPU_CHECK_SHAPES:-lb4:4 lb5:5 lb4s:4s lb5s:5s lb6s:6s b128:0:128:0:-1 lb4r:4r b128r:0r:128:0:-1}"
 [ "$dry" = 1 ] && shapes="lb4:4 b128:0:128:0:-1"
 best_ps=0; best_name=""
 for sh in $shapes; do
   IFS=: read -r nm lb bl gs co <<< "$sh"
-  shape_env=(ICEDEM_GPU_FORCE_BOUNDS="${lb%s}")
+  ro=0; [ "${lb%r}" != "$lb" ] && { ro=1; lb=${lb%r}; }
+  shape_env=(ICEDEM_GPU_FORCE_BOUNDS="${lb%s}" ICEDEM_GPU_FORCE_READONLY=$ro)
   # Explicit 0/1: bench() puts the best shape so far before these.
   if [ "${lb%s}" != "$lb" ]; then shape_env+=(ICEDEM_GPU_FORCE_SPLIT=1); else shape_env+=(ICEDEM_GPU_FORCE_SPLIT=0); fi
   [ "$lb" = 0 ] && shape_env+=(ICEDEM_GPU_FORCE_BLOCK="$bl" ICEDEM_GPU_FORCE_BLOCKS_PER_SM="$gs"

@@ -29,10 +29,11 @@ struct ForceShape {
   int block = 128;        ///< bounds 0: threads per block
   int blocks_per_sm = 0;  ///< bounds 0: grid of at most this many blocks per SM (0: no cap)
   int carveout = -1;      ///< bounds 0: shared-memory carveout [%] (-1: the driver's)
+  bool readonly = false;  ///< not with split: read-only arrays through ld.global.nc
 
   /// "lb4", "lb5s" (split), "b128" (no bounds, driver carveout, no grid cap),
-  /// "b128g2c50" (2 blocks per SM, carveout 50 %): the names of
-  /// tools/gpu-check.sh's sweep.
+  /// "b128g2c50" (2 blocks per SM, carveout 50 %), a final "r" for readonly
+  /// ("lb4r", "b128r"): the names of tools/gpu-check.sh's sweep.
   std::string name() const;
   bool operator==(const ForceShape& o) const;
   bool operator!=(const ForceShape& o) const { return !(*this == o); }

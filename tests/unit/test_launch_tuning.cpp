@@ -86,8 +86,21 @@ TEST(LaunchTuning, ShapeNamesRoundTripAndBadNamesAreRejected) {
     EXPECT_EQ(back.name(), s.name());
   }
   EXPECT_EQ(odd.name(), "b256g2c50");
-  for (const char* bad : {"", "lb", "lb7", "lb4x", "lb44", "b", "b100", "b2048", "b128g2",
-                          "b128g2c", "b128g99c0", "b128g0c101", "x128", "lb4 "}) {
+  odd.readonly = true;
+  EXPECT_EQ(odd.name(), "b256g2c50r");
+  ForceShape back;
+  ASSERT_TRUE(parseShapeName("b256g2c50r", back));
+  EXPECT_EQ(back, odd);
+  // the read-only loads change the kernel, so the shape: lb4r is not lb4
+  ForceShape lb4, lb4r;
+  ASSERT_TRUE(parseShapeName("lb4", lb4));
+  ASSERT_TRUE(parseShapeName("lb4r", lb4r));
+  EXPECT_NE(lb4, lb4r);
+  EXPECT_TRUE(lb4r.readonly);
+  // "lb4sr": no split variant of the read-only loads; "r" alone is no shape
+  for (const char* bad :
+       {"", "lb", "lb7", "lb4x", "lb44", "b", "b100", "b2048", "b128g2", "b128g2c", "b128g99c0",
+        "b128g0c101", "x128", "lb4 ", "lb4sr", "r", "lbr", "lb4rr", "b128rr"}) {
     ForceShape s;
     EXPECT_FALSE(parseShapeName(bad, s)) << "\"" << bad << "\" parsed as " << s.name();
   }
@@ -122,6 +135,14 @@ TEST(LaunchTuning, KnobsDefaultsAndExplicitShapes) {
   const Knobs split = readKnobs(fakeEnv({{"ICEDEM_GPU_FORCE_SPLIT", "1"}}));
   EXPECT_TRUE(split.shape_knobs);
   EXPECT_EQ(split.shape.name(), "lb4s");
+  const Knobs readonly = readKnobs(fakeEnv({{"ICEDEM_GPU_FORCE_READONLY", "1"}}));
+  EXPECT_TRUE(readonly.shape_knobs);
+  EXPECT_EQ(readonly.shape_knob, "ICEDEM_GPU_FORCE_READONLY");
+  EXPECT_EQ(readonly.shape.name(), "lb4r");
+  EXPECT_EQ(
+      readKnobs(fakeEnv({{"ICEDEM_GPU_FORCE_BOUNDS", "0"}, {"ICEDEM_GPU_FORCE_READONLY", "1"}}))
+          .shape.name(),
+      "b128r");
   // An explicit value equal to the default is still explicit (tools/gpu-check.sh
   // sets ICEDEM_GPU_FORCE_SPLIT=0 for its unsplit shapes): no tuning.
   const Knobs zero = readKnobs(fakeEnv({{"ICEDEM_GPU_FORCE_SPLIT", "0"}}));
@@ -145,6 +166,9 @@ TEST(LaunchTuning, BadKnobsNameTheVariableTheValueAndTheChoices) {
       {{{"ICEDEM_GPU_FORCE_SPLIT", "yes"}}, {"ICEDEM_GPU_FORCE_SPLIT", "\"yes\"", "0 or 1"}},
       {{{"ICEDEM_GPU_FORCE_BOUNDS", "0"}, {"ICEDEM_GPU_FORCE_SPLIT", "1"}},
        {"ICEDEM_GPU_FORCE_SPLIT", "ICEDEM_GPU_FORCE_BOUNDS to 4, 5"}},
+      {{{"ICEDEM_GPU_FORCE_READONLY", "2"}}, {"ICEDEM_GPU_FORCE_READONLY", "\"2\"", "0 or 1"}},
+      {{{"ICEDEM_GPU_FORCE_SPLIT", "1"}, {"ICEDEM_GPU_FORCE_READONLY", "1"}},
+       {"ICEDEM_GPU_FORCE_READONLY", "no split variant", "unset ICEDEM_GPU_FORCE_SPLIT"}},
       {{{"ICEDEM_GPU_FORCE_BLOCK", "256"}}, {"ICEDEM_GPU_FORCE_BLOCK", "\"256\"", "BOUNDS=0"}},
       {{{"ICEDEM_GPU_FORCE_BOUNDS", "0"}, {"ICEDEM_GPU_FORCE_BLOCK", "100"}},
        {"ICEDEM_GPU_FORCE_BLOCK", "\"100\"", "multiple of 32"}},
@@ -275,7 +299,8 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
   const std::string cache = (dir / "gpu_tuning.json").string();
   const CacheKey key = someKey();
   int calls = 0;
-  std::vector<double> base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51};  // lb6s fastest
+  // lb4 lb5 lb4s lb5s lb6s b128 lb4r b128r: lb6s fastest
+  std::vector<double> base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50};
   const Measure measure = [&](const std::vector<ForceShape>& shapes) {
     ++calls;
     EXPECT_EQ(shapes.size(), base.size());
@@ -315,7 +340,7 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
 
   // 3. A second run: the cache's choice, nothing measured, even where the
   // times would now say otherwise.
-  base = {1.0, 2.0, 2.0, 2.0, 2.0, 2.0};
+  base = {1.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0};
   d = decide(on, key, measure, zeroClock);
   EXPECT_EQ(d.source, Source::Cache);
   EXPECT_EQ(d.shape.name(), "lb6s");
@@ -352,7 +377,7 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
 
   // No cache at all: measured every time.
   const Knobs none = readKnobs(fakeEnv({{"ICEDEM_GPU_TUNE_CACHE", "none"}}));
-  base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51};
+  base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50};
   decide(none, key, measure, zeroClock);
   d = decide(none, key, measure, zeroClock);
   EXPECT_EQ(d.source, Source::Measured);

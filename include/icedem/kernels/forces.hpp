@@ -18,14 +18,30 @@
 
 namespace icedem {
 
+/// How the force bodies read the arrays they only read (positions,
+/// velocities, spins, gids, bond partners, neighbour lists): plain loads.
+/// The CUDA backend may instantiate the bodies with its ReadOnlyLoads
+/// instead (cuda/read_only_loads.cuh: ld.global.nc, which lets the compiler
+/// move the next pair's loads above this pair's stores of bond and contact
+/// state; the same values, so the same bits).
+struct PlainLoads {
+  template <class T>
+  ICEDEM_HD ICEDEM_INLINE static T at(const T* a, int i) {
+    return a[i];
+  }
+};
+
+template <class Loads = PlainLoads>
 ICEDEM_HD ICEDEM_INLINE Vec3 positionOf(const ParticleView& p, int i) {
-  return {p.x[i], p.y[i], p.z[i]};
+  return {Loads::at(p.x, i), Loads::at(p.y, i), Loads::at(p.z, i)};
 }
+template <class Loads = PlainLoads>
 ICEDEM_HD ICEDEM_INLINE Vec3 velocityOf(const ParticleView& p, int i) {
-  return {p.vx[i], p.vy[i], p.vz[i]};
+  return {Loads::at(p.vx, i), Loads::at(p.vy, i), Loads::at(p.vz, i)};
 }
+template <class Loads = PlainLoads>
 ICEDEM_HD ICEDEM_INLINE Vec3 spinOf(const ParticleView& p, int i) {
-  return {p.wx[i], p.wy[i], p.wz[i]};
+  return {Loads::at(p.wx, i), Loads::at(p.wy, i), Loads::at(p.wz, i)};
 }
 
 /// Loads a bond's state. Before damage initiation (d0 <= 0) the damage is
@@ -107,10 +123,11 @@ ICEDEM_HD ICEDEM_INLINE PairKinematicsT<R> pairKinematicsOf(Vec3T<R> xa, Vec3T<R
   return k;
 }
 
+template <class Loads = PlainLoads>
 ICEDEM_HD ICEDEM_INLINE PairKinematics pairKinematics(const ParticleView& p, int a, int b,
                                                       double r) {
-  return pairKinematicsOf(positionOf(p, a), positionOf(p, b), velocityOf(p, a), velocityOf(p, b),
-                          spinOf(p, a), spinOf(p, b), r);
+  return pairKinematicsOf(positionOf<Loads>(p, a), positionOf<Loads>(p, b), velocityOf<Loads>(p, a),
+                          velocityOf<Loads>(p, b), spinOf<Loads>(p, a), spinOf<Loads>(p, b), r);
 }
 
 ICEDEM_HD ICEDEM_INLINE void storeForceAndTorque(const ParticleView& p, int i, const Vec3& f,
@@ -149,9 +166,10 @@ ICEDEM_HD ICEDEM_INLINE int bondFailure(const StepParams& s, BondState& st, doub
 #else
 #define ICEDEM_PAIR_INLINE inline __attribute__((always_inline))
 #endif
+template <class Loads = PlainLoads>
 ICEDEM_HD ICEDEM_PAIR_INLINE int stepBond(const ParticleView& p, const StepParams& s, int a, int b,
                                           int slot, BondState& was, BondState& st, BondForces& F) {
-  const PairKinematics q = pairKinematics(p, a, b, s.radius);
+  const PairKinematics q = pairKinematics<Loads>(p, a, b, s.radius);
   was = loadBond(p, slot);
   st = was;
   const BondLoad L = parallelBond(s.bond, q.n, q.dist, q.v_rel, q.w_rel, st, s.dt, q.spin_n);
@@ -242,12 +260,13 @@ ICEDEM_HD ICEDEM_INLINE void addPileWaterBoundary(const ParticleView& p, const S
 /// missing partners; ContactForceSum adds the rest. The GPU may run the two
 /// halves as two kernels (fewer registers each); the sum is formed in the
 /// same order either way, so the results are the same bit for bit.
-struct BondForceSum {
+template <class Loads = PlainLoads>
+struct BondForceSumT {
   ParticleView p;
   StepParams s;
 
   ICEDEM_HD void operator()(int i) const {
-    const int64_t gi = p.gid[i];
+    const int64_t gi = Loads::at(p.gid, i);
     Vec3 f{0.0, 0.0, -s.mass * s.gravity};
     Vec3 t{0.0, 0.0, 0.0};
     int fails = 0, missing = 0;
@@ -256,15 +275,15 @@ struct BondForceSum {
     for (int k = 0; k < kMaxBonds; ++k) {
       const int slot = bondSlot(p, i, k);
       if (p.bond_status[slot] != kBondIntact) continue;
-      const int j = p.bond_local[slot];
+      const int j = Loads::at(p.bond_local, slot);
       if (j < 0) {
         ++missing;
         continue;
       }
-      const bool i_is_a = gi < p.gid[j];
+      const bool i_is_a = gi < Loads::at(p.gid, j);
       BondState was, st;
       BondForces F;
-      const int failure = stepBond(p, s, i_is_a ? i : j, i_is_a ? j : i, slot, was, st, F);
+      const int failure = stepBond<Loads>(p, s, i_is_a ? i : j, i_is_a ? j : i, slot, was, st, F);
       storeBond(p, slot, was, st);
       if (failure != kFailNone) {
         // Irreversible; counted once, by the lower gid, with its cause.
@@ -289,13 +308,14 @@ struct BondForceSum {
 
 /// Second half, after BondForceSum: contacts, the pile, water and the
 /// boundary rows, added to the partial sums in fx..tz.
-struct ContactForceSum {
+template <class Loads = PlainLoads>
+struct ContactForceSumT {
   ParticleView p;
   StepParams s;
 
   ICEDEM_HD void operator()(int i) const {
     const double r = s.radius;
-    const int64_t gi = p.gid[i];
+    const int64_t gi = Loads::at(p.gid, i);
     Vec3 f{p.fx[i], p.fy[i], p.fz[i]};
     Vec3 t{p.tx[i], p.ty[i], p.tz[i]};
     int overflow = 0;
@@ -305,17 +325,19 @@ struct ContactForceSum {
     // no longer touching are freed at the end.
     unsigned seen = 0u;
     double fn_sum = 0.0;
-    const int nn = p.nbr_count[i];
+    const int nn = Loads::at(p.nbr_count, i);
     for (int k = 0; k < nn; ++k) {
-      const int j = p.nbr[neighborSlot(p, i, k)];
-      const int64_t gj = p.gid[j];
+      const int j = Loads::at(p.nbr, neighborSlot(p, i, k));
+      const int64_t gj = Loads::at(p.gid, j);
       const bool i_is_a = gi < gj;
       // Cheap rejection first: most listed neighbours do not touch. The test
       // uses the canonical difference so both sides agree on touching.
       const int a = i_is_a ? i : j, b = i_is_a ? j : i;
-      const double ddx = p.x[b] - p.x[a], ddy = p.y[b] - p.y[a], ddz = p.z[b] - p.z[a];
+      const double ddx = Loads::at(p.x, b) - Loads::at(p.x, a),
+                   ddy = Loads::at(p.y, b) - Loads::at(p.y, a),
+                   ddz = Loads::at(p.z, b) - Loads::at(p.z, a);
       if (!(ddx * ddx + ddy * ddy + ddz * ddz < 4.0 * r * r)) continue;
-      const PairKinematics kin = pairKinematics(p, a, b, r);
+      const PairKinematics kin = pairKinematics<Loads>(p, a, b, r);
       const double overlap = 2.0 * r - kin.dist;
       if (!(overlap > 0.0)) continue;
       int free_c;
@@ -358,14 +380,19 @@ struct ContactForceSum {
 };
 
 /// The whole force on one owned particle: both halves in order.
-struct ComputeForces {
+template <class Loads = PlainLoads>
+struct ComputeForcesT {
   ParticleView p;
   StepParams s;
 
   ICEDEM_HD void operator()(int i) const {
-    BondForceSum{p, s}(i);
-    ContactForceSum{p, s}(i);
+    BondForceSumT<Loads>{p, s}(i);
+    ContactForceSumT<Loads>{p, s}(i);
   }
 };
+
+using BondForceSum = BondForceSumT<>;
+using ContactForceSum = ContactForceSumT<>;
+using ComputeForces = ComputeForcesT<>;
 
 }  // namespace icedem
