@@ -39,6 +39,12 @@
 #   bohai@MODEL@END@L  the Bohai case (MODEL hybrid or mc, paper width 10 m)
 #                 on an L m sheet to END s (L >= V END + 2 Dp), named
 #                 bohai_MODEL_L
+# VALIDATION_SNAPSHOTS=S (seconds, default 0: none): the wind turbine and
+# Bohai runs write a snapshot every S s of ice, and after each run (and each
+# _more) tools/icedem-render draws them, coloured by damage, as one movie,
+# OUT/NAME_damage.gif (matplotlib, which the lent machine's python3 has;
+# ~1 s a frame at 100k elements, counted in the batch's time): what happened
+# in front of the pile, where the history only shows the load.
 # Streams: "a,b|c,d" runs the lists a,b and c,d side by side on the one GPU
 # (processes time-share it; the host-side waits of one fill the other's).
 # VALIDATION_LIMIT (seconds, default 560) bounds the whole batch; each run
@@ -73,10 +79,14 @@ collect() {
   while [ "$waited" -lt "$wait_s" ] && ! grep -q '^batch:' "$keep/runs.txt" 2>/dev/null; do
     sleep 5; waited=$((waited + 5))
   done
-  # (a device call brings back 8 files: the histories, runs.txt and the
-  # runs' logs; driver.log, the batch's stdout, repeats runs.txt)
-  cp "$keep"/*.h5 "$keep"/runs.txt "$OUT"/ 2>/dev/null
-  cp "$work"/*.log "$OUT"/ 2>/dev/null
+  # (a device call brings back 8 files: the histories, the movies, runs.txt
+  # and the runs' logs in one logs.txt; driver.log, the batch's stdout,
+  # repeats runs.txt)
+  cp "$keep"/*.h5 "$keep"/*.gif "$keep"/runs.txt "$OUT"/ 2>/dev/null
+  : > "$OUT/logs.txt"
+  for f in "$work"/*.log; do
+    [ -f "$f" ] && { echo "=== $(basename "$f")"; cat "$f"; } >> "$OUT/logs.txt"
+  done
   grep -q '^batch:' "$keep/runs.txt" 2>/dev/null && echo "batch finished" || echo "batch still running"
   cat "$keep/runs.txt" 2>/dev/null
   for f in "$work"/*.log; do
@@ -118,8 +128,23 @@ else
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-$(nproc)}"
+snap="${VALIDATION_SNAPSHOTS:-0}"
 strip=(--set ice.width=3.0 --set ice.length=2.6 --set pile.gap=0.002 --set ice.ramp_time=0.05
        --set output.history_interval=0.001 --set output.snapshot_interval=0)
+
+# movie NAME: with VALIDATION_SNAPSHOTS, the run's snapshots as one movie,
+# OUT/NAME_damage.gif (at most the batch's time left, 10 minutes at most).
+movie() {
+  local name="$1" t; t=$(left); [ "$t" -gt 600 ] && t=600
+  if [ "$snap" = 0 ] || [ ! -d "$work/$name/snapshots" ]; then return 0; fi
+  if [ "$t" -lt 20 ]; then echo "$name: no movie (batch time spent)" | tee -a "$log"; return 0; fi
+  local t0; t0=$(date +%s)
+  timeout -k 5 "$t" python3 "$here/tools/icedem-render" "$work/$name" --color damage \
+    --snapshots last --movie gif --out "$work/${name}_render" >> "$work/$name.log" 2>&1
+  local rc=$?
+  cp "$work/${name}_render/damage.gif" "$OUT/${name}_damage.gif" 2>/dev/null || true
+  echo "$name: movie exit $rc, $(( $(date +%s) - t0 )) s" | tee -a "$log"
+}
 
 # finish PID BUDGET SUBCOMMAND: waits for the icedem started in the background;
 # past BUDGET seconds sends SIGUSR1 to icedem itself (checkpoint, exit 3),
@@ -150,6 +175,7 @@ one() {
   cp "$work/$name/history.h5" "$OUT/$name.h5" 2>/dev/null || true
   echo "$name: exit $rc, wall $(( $(date +%s) - t0 )) s; $(grep -E '^t = ' "$work/$name.log" | tail -n 1)" | tee -a "$log"
   grep -E "error|warning|wall time" "$work/$name.log" | tail -n 3 | tee -a "$log"
+  movie "$name"
 }
 
 more() {  # continue NAME from its checkpoint
@@ -161,6 +187,7 @@ more() {  # continue NAME from its checkpoint
   finish "$!" "$budget" restart "$name"; local rc=$?
   cp "$work/$name/history.h5" "$OUT/$name.h5" 2>/dev/null || true
   echo "${name}_more: exit $rc, wall $(( $(date +%s) - t0 )) s; $(grep -E '^t = ' "$work/${name}_more.log" | tail -n 1)" | tee -a "$log"
+  movie "$name"
 }
 
 # stream LIST: the runs of one comma-separated list, in order.
@@ -172,24 +199,24 @@ stream() {
       strip_hybrid) one strip_hybrid inputs/bohai_hybrid.toml "${strip[@]}" --end-time 1.6 ;;
       strip_mc) one strip_mc inputs/bohai_mohr_coulomb.toml "${strip[@]}" --end-time 1.6 ;;
       wt_020) one wt_020 inputs/wind_turbine.toml --set ice.speed=0.2 --set ice.length=15 \
-        --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time 20 ;;
+        --set output.snapshot_interval="$snap" --set output.checkpoint_minutes=4 --end-time 20 ;;
       wt_004) one wt_004 inputs/wind_turbine.toml --set ice.speed=0.04 --set ice.length=13 \
-        --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time 40 ;;
+        --set output.snapshot_interval="$snap" --set output.checkpoint_minutes=4 --end-time 40 ;;
       wt@*)
         IFS=@ read -r _ v e l <<< "$r"
         one "wt_${v/./}" inputs/wind_turbine.toml --set ice.speed="$v" --set ice.length="$l" \
-          --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time "$e" ;;
+          --set output.snapshot_interval="$snap" --set output.checkpoint_minutes=4 --end-time "$e" ;;
       wtfeed@*)
         IFS=@ read -r _ v e l c <<< "$r"
         one "wtfeed_${v/./}" inputs/wind_turbine.toml --set ice.speed="$v" --set ice.length="$l" \
-          --set ice.feed=true --set ice.clear_downstream="$c" --set output.snapshot_interval=0 \
+          --set ice.feed=true --set ice.clear_downstream="$c" --set output.snapshot_interval="$snap" \
           --set output.checkpoint_minutes=4 --end-time "$e" ;;
       wtcoarse@*)
         IFS=@ read -r _ v e <<< "$r"
         one "wtcoarse_${v/./}" inputs/wind_turbine.toml --set ice.speed="$v" --set ice.length=3 \
           --set ice.width=16.5 --set ice.element_diameter=0.20 --set ice.feed=true \
           --set ice.clear_downstream=5.5 --set pile.gap=0.01 --set output.history_interval=0.005 \
-          --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time "$e" ;;
+          --set output.snapshot_interval="$snap" --set output.checkpoint_minutes=4 --end-time "$e" ;;
       strip@*)
         IFS=@ read -r _ m d e <<< "$r"
         local f=inputs/bohai_hybrid.toml; [ "$m" = mc ] && f=inputs/bohai_mohr_coulomb.toml
@@ -199,11 +226,11 @@ stream() {
         IFS=@ read -r _ m e l <<< "$r"
         local f=inputs/bohai_hybrid.toml; [ "$m" = mc ] && f=inputs/bohai_mohr_coulomb.toml
         one "bohai_${m}_${l/./}" "$f" --set ice.length="$l" --set output.history_interval=0.001 \
-          --set output.snapshot_interval=0 --set output.checkpoint_minutes=4 --end-time "$e" ;;
+          --set output.snapshot_interval="$snap" --set output.checkpoint_minutes=4 --end-time "$e" ;;
       bohai_hybrid|bohai_mc)
         local f=inputs/bohai_hybrid.toml; [ "$r" = bohai_mc ] && f=inputs/bohai_mohr_coulomb.toml
         one "$r" "$f" --set pile.gap=0.002 --set ice.ramp_time=0.05 \
-          --set output.history_interval=0.001 --set output.snapshot_interval=0 \
+          --set output.history_interval=0.001 --set output.snapshot_interval="$snap" \
           --set output.checkpoint_minutes=0 --end-time "${VALIDATION_BOHAI_END:-1.0}" ;;
       *) echo "unknown run '$r' (see the header of $0)" | tee -a "$log" ;;
     esac
