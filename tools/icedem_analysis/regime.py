@@ -97,8 +97,8 @@ ICR_MIN_SHARE = 0.20
 #: icedem's 0.2, 0.5 and 1.0 m/s records, the paper's 0.2 m/s), an ICR cycle
 #: most of its loading (the paper's Fig. 15: 5.5 s of 8.5 s); half of ICR's
 #: share means ICR cycles fill at least about a sixth of the window
-#: (icedem's 0.1 m/s record: 18.7 %, two cycles of 24-31 s around a
-#: stretch of random crushing)
+#: (icedem's 0.1 m/s record: 18.7 %, two saw-tooth cycles 24 s apart around
+#: 13 s of random crushing)
 ICR_EPISODES_MIN_SHARE = 0.10
 #: saw-tooth: the load rises (10 -> 90 %) at least this many times slower
 #: than it drops (90 -> 10 %); a sinusoid or a symmetric triangle gives 1,
