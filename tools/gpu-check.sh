@@ -18,7 +18,8 @@
 # on the top kernels. Each part has its own time limit; the whole stays
 # under GPU_CHECK_BUDGET seconds (default 500). $OUT gets at most 8 files:
 # gpu-check.log (everything), summary.txt (the table printed last),
-# machine.txt, ncu.txt, bohai_crush.h5, sanitizer.txt (only when a gpu test fails).
+# machine.txt, ncu.txt, bohai_crush.h5, sanitizer.txt (only when a gpu test
+# fails), sass.txt (the force kernel's SASS, lb4 and lb4r).
 #
 # Dry run on a machine without a GPU (tests the script): GPU_CHECK_DRYRUN=1
 # uses the CPU backend for icedem and the emulated gpu tests.
@@ -71,7 +72,7 @@ steps="${GPU_CHECK_STEPS:-1000}"; [ "$dry" = 1 ] && steps=3
 
 section() { echo; echo "=== [$(( $(date +%s) - start )) s] $* ==="; }
 # GPU_CHECK_PARTS: comma-separated subset of
-#   bandwidth,tests,history,bench,fma,np2,overlap,crush,crushmore,cpu,ncu
+#   bandwidth,tests,history,bench,fma,np2,overlap,crush,crushmore,cpu,ncu,sass
 #   (default: all but crushmore)
 parts=",${GPU_CHECK_PARTS:-all},"
 want() { [[ ( "$parts" == *",all,"* && "$1" != crushmore ) || "$parts" == *",$1,"* ]]; }
@@ -414,6 +415,29 @@ else
   note "ncu: rc=$rc, report summary in ncu.txt ($(grep -c 'forEachKernel' "$OUT/ncu.txt" 2>/dev/null || echo 0) kernel sections)"
   grep -E "forEachKernel|Memory Throughput|DRAM Throughput|Duration|Achieved Occupancy|Registers Per|L1/TEX Hit|L2 Hit|dram__bytes|l1tex__t_|Block Size|Grid Size" "$OUT/ncu.txt" \
     | sed -E 's/void icedem::forEachKernel<icedem::gpu::[^:]*::Local<icedem::([A-Za-z]+)>>.*/\1/' | head -60 | tee -a "$summary" > /dev/null
+fi
+
+fi
+
+if want sass; then
+section "SASS of the force kernel: lb4 against lb4r (exact arithmetic)"
+# What the read-only loads change in the schedule (docs/benchmarks.md, "The
+# read-only loads"): cuobjdump, which the lent machine has, on the bundle's
+# icedem; the two kernels' listings into sass.txt, their load and store
+# counts into the summary.
+cuobjdump_bin=$(command -v cuobjdump || ls /usr/local/cuda/bin/cuobjdump 2>/dev/null)
+if [ "$dry" = 1 ] || [ -z "$cuobjdump_bin" ]; then
+  note "sass: not dumped ($([ "$dry" = 1 ] && echo "dry run" || echo "no cuobjdump on this machine"))"
+else
+  limit 60 "$cuobjdump_bin" -sass "$(command -v icedem)" > "$work/sass_all.txt" 2>&1
+  : > "$OUT/sass.txt"
+  for kind in PlainLoads ReadOnlyLoads; do
+    # the unsplit lb4 kernel over every owned particle (no OverList), exact arithmetic
+    awk -v k="$kind" '/Function :/ { on = ($0 ~ /forEachKernelBoundedILi128ELi4E/ && $0 ~ /physics_exact/ && $0 ~ k && $0 ~ /ComputeForcesT/ && $0 !~ /OverList/) } on' \
+      "$work/sass_all.txt" > "$work/sass_$kind.txt"
+    cat "$work/sass_$kind.txt" >> "$OUT/sass.txt"
+    note "sass lb4 $kind: $(grep -cE '^ +/\*[0-9a-f]+\*/' "$work/sass_$kind.txt") instructions, $(grep -cE ' LDG' "$work/sass_$kind.txt") LDG ($(grep -cE ' LDG[.A-Z0-9]*CONSTANT' "$work/sass_$kind.txt") .CONSTANT), $(grep -cE ' STG' "$work/sass_$kind.txt") STG"
+  done
 fi
 
 fi
