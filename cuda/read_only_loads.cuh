@@ -8,8 +8,10 @@
 /// what plain ones would: the same bits. What may change is the schedule:
 /// with plain loads the compiler must assume a store of bond or contact
 /// state can alias the next pair's partner data, and keeps the next pair's
-/// gathers behind it; a non-coherent load has no such order. Force shapes
-/// with the suffix "r" (lb4r, b128r; ICEDEM_GPU_FORCE_READONLY) use it.
+/// gathers behind it; a non-coherent load has no such order. With it the
+/// bond loop also reads the next slot's status and partner a bond ahead
+/// (kReadAhead). Force shapes with the suffix "r" (lb4r, b128r;
+/// ICEDEM_GPU_FORCE_READONLY) use it.
 #include <cuda_runtime.h>
 
 #include "icedem/core/hd.hpp"
@@ -18,6 +20,9 @@ namespace icedem {
 namespace gpu {
 
 struct ReadOnlyLoads {
+  /// BondForceSumT reads the next bond slot's status and partner ahead
+  /// (kernels/forces.hpp): the same values, loaded a bond earlier.
+  static constexpr bool kReadAhead = true;
   template <class T>
   ICEDEM_HD ICEDEM_INLINE static T at(const T* a, int i) {
 #if defined(__CUDA_ARCH__)

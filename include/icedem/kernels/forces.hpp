@@ -23,8 +23,10 @@ namespace icedem {
 /// The CUDA backend may instantiate the bodies with its ReadOnlyLoads
 /// instead (cuda/read_only_loads.cuh: ld.global.nc, which lets the compiler
 /// move the next pair's loads above this pair's stores of bond and contact
-/// state; the same values, so the same bits).
+/// state, and kReadAhead, the next bond slot's status and partner loaded a
+/// bond early; the same values, so the same bits).
 struct PlainLoads {
+  static constexpr bool kReadAhead = false;  ///< BondForceSumT: no read-ahead
   template <class T>
   ICEDEM_HD ICEDEM_INLINE static T at(const T* a, int i) {
     return a[i];
@@ -272,10 +274,29 @@ struct BondForceSumT {
     int fails = 0, missing = 0;
 
     // 1. Parallel bonds, in slot order (fixed at lattice build, moves with the particle).
+    // With Loads::kReadAhead the next slot's status and partner are loaded
+    // before this bond is evaluated, so their latency overlaps its work
+    // (safe: a bond writes only its own slot's status; the same values).
+    [[maybe_unused]] int status_next = 0, local_next = 0;
+    if constexpr (Loads::kReadAhead) {
+      status_next = p.bond_status[bondSlot(p, i, 0)];
+      local_next = Loads::at(p.bond_local, bondSlot(p, i, 0));
+    }
     for (int k = 0; k < kMaxBonds; ++k) {
       const int slot = bondSlot(p, i, k);
-      if (p.bond_status[slot] != kBondIntact) continue;
-      const int j = Loads::at(p.bond_local, slot);
+      int j;
+      if constexpr (Loads::kReadAhead) {
+        const int status = status_next;
+        j = local_next;
+        if (k + 1 < kMaxBonds) {
+          status_next = p.bond_status[bondSlot(p, i, k + 1)];
+          local_next = Loads::at(p.bond_local, bondSlot(p, i, k + 1));
+        }
+        if (status != kBondIntact) continue;
+      } else {
+        if (p.bond_status[slot] != kBondIntact) continue;
+        j = Loads::at(p.bond_local, slot);
+      }
       if (j < 0) {
         ++missing;
         continue;
