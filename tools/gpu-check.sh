@@ -146,14 +146,17 @@ fi
 fi
 
 if want tests; then
-section "gpu tests, 1 rank, the force body as two kernels (ICEDEM_GPU_FORCE_SPLIT=1)"
-ICEDEM_GPU_FORCE_SPLIT=1 limit 60 mpirun -np 1 -x ICEDEM_GPU_FORCE_SPLIT -x ICEDEM_SOURCE_DIR "$gpu_tests" --gtest_color=no --gtest_filter='CpuVsGpu.*' 2>&1 | tee "$work/tests_split.txt"
-rc=${PIPESTATUS[0]}
-note "gpu tests np1 (split force kernels): $([ "$rc" = 0 ] && echo PASS || echo "FAIL rc=$rc")"
-section "gpu tests, 1 rank, the read-only loads (ICEDEM_GPU_FORCE_READONLY=1: ld.global.nc)"
-ICEDEM_GPU_FORCE_READONLY=1 limit 60 mpirun -np 1 -x ICEDEM_GPU_FORCE_READONLY -x ICEDEM_SOURCE_DIR "$gpu_tests" --gtest_color=no --gtest_filter='CpuVsGpu.*' 2>&1 | tee "$work/tests_readonly.txt"
-rc=${PIPESTATUS[0]}
-note "gpu tests np1 (read-only loads): $([ "$rc" = 0 ] && echo PASS || echo "FAIL rc=$rc")"
+# knob_tests VAR NAME WHAT: the CPU-against-GPU tests at 1 rank with VAR=1,
+# a force-kernel variant that must give the same bits.
+knob_tests() {
+  section "gpu tests, 1 rank, $3 ($1=1)"
+  (export "$1=1"; limit 60 mpirun -np 1 -x "$1" -x ICEDEM_SOURCE_DIR "$gpu_tests" --gtest_color=no \
+    --gtest_filter='CpuVsGpu.*' 2>&1) | tee "$work/tests_$2.txt"
+  local rc=${PIPESTATUS[0]}
+  note "gpu tests np1 ($3): $([ "$rc" = 0 ] && echo PASS || echo "FAIL rc=$rc")"
+}
+knob_tests ICEDEM_GPU_FORCE_SPLIT split "split force kernels"
+knob_tests ICEDEM_GPU_FORCE_READONLY readonly "read-only loads"
 
 fi
 
