@@ -75,8 +75,27 @@ endif()
 
 # Core library: host orchestration, CPU backend, comm (MPI), io (HDF5).
 file(GLOB_RECURSE ICEDEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-list(REMOVE_ITEM ICEDEM_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
+list(REMOVE_ITEM ICEDEM_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp
+     ${CMAKE_SOURCE_DIR}/src/cpu/fused_sweep_avx2.cpp)
 add_library(icedem_core STATIC ${ICEDEM_SOURCES})
+# The fused sweep once more, built for AVX2 (bonds four at a time in 256-bit
+# packed doubles; src/cpu/fused_sweep_avx2.cpp says why -fno-weak), chosen
+# at run time where the processor has AVX2: the rest of the binary stays
+# x86-64 baseline. No -mfma: no contraction, the same bits.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-mavx2 -mno-fma -fno-weak" ICEDEM_CXX_HAS_AVX2)
+if(ICEDEM_CXX_HAS_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_library(icedem_cpu_avx2 OBJECT ${CMAKE_SOURCE_DIR}/src/cpu/fused_sweep_avx2.cpp)
+  target_include_directories(icedem_cpu_avx2 PRIVATE ${CMAKE_SOURCE_DIR}/include)
+  target_compile_options(icedem_cpu_avx2 PRIVATE ${ICEDEM_WARNINGS} ${ICEDEM_HOST_FP_FLAGS}
+                         -mavx2 -mno-fma -fno-weak)
+  target_sources(icedem_core PRIVATE $<TARGET_OBJECTS:icedem_cpu_avx2>)
+  target_compile_definitions(icedem_core PRIVATE ICEDEM_HAVE_AVX2_SWEEP=1)
+  set(ICEDEM_AVX2_SWEEP ON)
+else()
+  set(ICEDEM_AVX2_SWEEP OFF)
+endif()
+message(STATUS "icedem: AVX2 build of the CPU sweep ${ICEDEM_AVX2_SWEEP}")
 target_include_directories(icedem_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_include_directories(icedem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(icedem_core PUBLIC MPI::MPI_CXX ${HDF5_C_LIBRARIES} toml11::toml11)

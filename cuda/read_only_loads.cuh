@@ -22,7 +22,7 @@ namespace gpu {
 struct ReadOnlyLoads {
   /// BondForceSumT reads the next bond slot's status and partner ahead
   /// (kernels/forces.hpp): the same values, loaded a bond earlier.
-  static constexpr bool kReadAhead = true;
+  enum : bool { kReadAhead = true };  // an enumerator, as PlainLoads's
   template <class T>
   ICEDEM_HD ICEDEM_INLINE static T at(const T* a, int i) {
 #if defined(__CUDA_ARCH__)

@@ -278,6 +278,15 @@ foreach(backend matplotlib paraview)
   set_tests_properties(render_${backend} PROPERTIES LABELS regression SKIP_RETURN_CODE 77 TIMEOUT 600)
 endforeach()
 
+# The AVX2 sweep's object defines its entry point and nothing global or
+# weak (src/cpu/fused_sweep_avx2.cpp: why).
+if(ICEDEM_AVX2_SWEEP)
+  add_test(NAME cpu_avx2_sweep_symbols
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build/avx2_sweep_symbols.sh ${CMAKE_NM}
+                   $<TARGET_OBJECTS:icedem_cpu_avx2>)
+  set_tests_properties(cpu_avx2_sweep_symbols PROPERTIES LABELS unit)
+endif()
+
 # Formatting: the tracked C++/CUDA sources follow .clang-format.
 find_program(ICEDEM_CLANG_FORMAT clang-format)
 if(ICEDEM_CLANG_FORMAT)

@@ -86,9 +86,11 @@ class ParticleSystem {
     m_fused = fused;
     m_fused_chunks = chunks;
   }
-  /// The fused sweep's bonds two at a time in packed doubles (default, or
-  /// ICEDEM_CPU_PACKED=1) or one at a time (0). The same bits.
-  void setPackedBonds(bool packed) { m_packed = packed; }
+  /// The fused sweep's bonds 1, 2 or 4 at a time in packed doubles
+  /// (ICEDEM_CPU_LANES; default the widest this processor runs: 4 with AVX2,
+  /// else 2). The same bits whichever; 4 where fusedSweepAvx2Runs() only.
+  void setBondLanes(int lanes);
+  int bondLanes() const { return m_lanes; }
   /// The owned particles of a part, ascending, on the host (tests, counts).
   virtual std::vector<int32_t> forcePartList(ForcePart part);
   virtual void kick(const StepParams& s);
@@ -192,6 +194,8 @@ class ParticleSystem {
   virtual void unpackGhostRefresh(int side, int first, int n);
 
  protected:
+  /// ICEDEM_CPU_LANES, validated (a ConfigError names the choices).
+  static int bondLanesFromEnvironment();
   /// The fused sweep over evaluator positions [first, last), in chunks.
   void fusedForces(const FusedForces& body, int first, int last);
 
@@ -206,7 +210,7 @@ class ParticleSystem {
   PairLists m_pairs;    ///< the CPU's once-per-pair force evaluation (kernels/pair_forces.hpp)
   bool m_fused = true;  ///< setFusedForces
   int m_fused_chunks = 0;
-  bool m_packed = true;               ///< setPackedBonds
+  int m_lanes = 2;                    ///< setBondLanes
   StepCounts m_tally;                 ///< tallyCounts since takeCounts
   PileState m_pile{};                 ///< the pile (pileState())
   std::vector<int32_t> m_touching;    ///< advancePile's list

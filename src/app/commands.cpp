@@ -524,6 +524,10 @@ int commandBench(const CommandOptions& o, const Communicator& comm) {
         static_cast<long long>(after.checks - before.checks),
         static_cast<long long>(after.check_bound_misses - before.check_bound_misses));
     std::printf("load imbalance (busiest rank / mean): %.3f\n", sim.imbalance());
+    // Which of the CPU sweep's paths ran (the same bits, not the same speed).
+    if (c.run.backend == BackendKind::Cpu)
+      std::printf("CPU bonds %d at a time (ICEDEM_CPU_LANES; 4: the AVX2 sweep)\n",
+                  sim.particles().bondLanes());
     std::printf("rank 0 processor time %.3f s: %.4g particle-steps per processor second\n", cpu,
                 static_cast<double>(sim.lattice().count()) * static_cast<double>(o.bench_steps) /
                     (cpu * comm.size()));

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
+#include <string>
 
+#include "icedem/config.hpp"
 #include "icedem/core/for_each_host.hpp"
 #include "icedem/kernels/feed.hpp"
 #include "icedem/kernels/forces.hpp"
@@ -26,10 +29,50 @@ ParticleSystem::ParticleSystem(int64_t global_count)
       m_fused(launch_tuning::environmentFlag(
           "ICEDEM_CPU_FUSED", true,
           "1: the CPU's pairs and gathers in one sweep, 0: two passes; the same bits")),
-      m_packed(launch_tuning::environmentFlag(
-          "ICEDEM_CPU_PACKED", true,
-          "1: the fused sweep's bonds two at a time in packed doubles, 0: one at a time; the "
-          "same bits")) {}
+      m_lanes(bondLanesFromEnvironment()) {}
+
+bool fusedSweepAvx2Runs() {
+#if defined(ICEDEM_HAVE_AVX2_SWEEP)
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+
+int ParticleSystem::bondLanesFromEnvironment() {
+  const int widest = fusedSweepAvx2Runs() ? 4 : 2;
+  // The knob this one replaced: not silently ignored.
+  if (const char* old = std::getenv("ICEDEM_CPU_PACKED"))
+    throw ConfigError("ICEDEM_CPU_PACKED", "\"" + std::string(old) + "\"",
+                      "is no longer read: ICEDEM_CPU_LANES chooses the bonds a time (1, 2 or 4; "
+                      "PACKED=0 was 1, PACKED=1 was 2); unset ICEDEM_CPU_PACKED");
+  const char* v = std::getenv("ICEDEM_CPU_LANES");
+  if (!v || !*v) return widest;
+  const std::string s = v;
+  if (s == "1" || s == "2") return s == "1" ? 1 : 2;
+  if (s == "4") {
+    if (widest == 4) return 4;
+    throw ConfigError("ICEDEM_CPU_LANES", "\"4\"",
+#if defined(ICEDEM_HAVE_AVX2_SWEEP)
+                      "needs a processor with AVX2, which this one is not; use 2 or unset it");
+#else
+                      "needs the AVX2 build of the sweep, which this build (not x86-64, or a "
+                      "compiler without -mavx2) lacks; use 2 or unset it");
+#endif
+  }
+  throw ConfigError("ICEDEM_CPU_LANES", "\"" + s + "\"",
+                    "must be 1, 2 or 4 (the fused sweep's bonds one, two or four at a time in "
+                    "packed doubles, the same bits; 4 needs AVX2); unset it for the widest this "
+                    "processor runs (" +
+                        std::to_string(widest) + ")");
+}
+
+void ParticleSystem::setBondLanes(int lanes) {
+  if (lanes != 1 && lanes != 2 && !(lanes == 4 && fusedSweepAvx2Runs()))
+    throw std::invalid_argument("setBondLanes: " + std::to_string(lanes) +
+                                " lanes (1, 2, or 4 where fusedSweepAvx2Runs())");
+  m_lanes = lanes;
+}
 
 void ParticleSystem::kickDrift(const StepParams& s, double speed_mid) {
   ParticleView v = m_host.view();
@@ -46,7 +89,7 @@ void ParticleSystem::computeForces(const StepParams& s, ForcePart part) {
   const PairView q = m_pairs.view();
   const int first = part == ForcePart::Halo ? 1 : 0, last = part == ForcePart::Interior ? 1 : 2;
   if (m_fused) {
-    fusedForces(FusedForces{v, s, q, m_pairs.schedule(), m_packed}, m_pairs.positionBegin(first),
+    fusedForces(FusedForces{v, s, q, m_pairs.schedule(), m_lanes}, m_pairs.positionBegin(first),
                 m_pairs.positionBegin(last));
     return;
   }
@@ -79,6 +122,12 @@ void ParticleSystem::fusedForces(const FusedForces& body, int first, int last) {
 #pragma omp parallel for schedule(static) if (n > kHostParallelMin)
   for (int c = 0; c < chunks; ++c) {
     const int r = chunks - 1 - c;
+#if defined(ICEDEM_HAVE_AVX2_SWEEP)
+    if (body.lanes == 4) {
+      fusedSweepAvx2(body, begin(r), begin(r + 1), r == 0 ? first : begin(r));
+      continue;
+    }
+#endif
     body.sweep(begin(r), begin(r + 1), r == 0 ? first : begin(r));
   }
 #pragma omp parallel for schedule(static) if (n > kHostParallelMin)

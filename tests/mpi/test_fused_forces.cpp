@@ -8,12 +8,13 @@
 // forces come in an Interior and a Halo part, both swept. A particle
 // gathered before one of its pairs is evaluated sums a stale record, or
 // files a contact history its pair then reads: a differing byte here. The
-// fused sweep takes its bonds two at a time in packed doubles
-// (BondPairPass::two) in two steps of three and one at a time in the third,
-// so the packed law is compared with the scalar one of the two passes (a
-// lane mixed up, or a bond whose law is not the scalar one to the bit, is a
-// differing byte) at every chunk count. And ICEDEM_CPU_FUSED and
-// ICEDEM_CPU_PACKED, which pick the paths, validated.
+// fused sweep takes its bonds four at a time (BondPairPass::four, the AVX2
+// build of the sweep, where this processor runs it), two at a time
+// (BondPairPass::two) and one at a time in turn, step by step, so the packed
+// laws are compared with the scalar one of the two passes (a lane mixed up,
+// or a bond whose law is not the scalar one to the bit, is a differing byte)
+// at every chunk count. And ICEDEM_CPU_FUSED and ICEDEM_CPU_LANES, which
+// pick the paths, validated.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -25,6 +26,7 @@
 #include "environment_flag_check.hpp"
 #include "icedem/comm/communicator.hpp"
 #include "icedem/config.hpp"
+#include "icedem/kernels/pair_forces.hpp"
 #include "icedem/simulation.hpp"
 #include "store_compare.hpp"
 
@@ -55,11 +57,17 @@ TEST(FusedForces, SameBitsAsTwoPassesOnACrackingSheet) {
   two_pass.setup();
   two_pass.particles().setFusedForces(false);
   const int chunk_counts[4] = {1, 2, 3, 7};
+  // Periods 3 (or 2) and 4: each chunk count meets each lane count.
+  const bool four = fusedSweepAvx2Runs();
+  const int lane_counts[3] = {four ? 4 : 2, 2, 1};
+  const int n_lane_counts = four ? 3 : 2;
+  if (!four && comm.isRoot())
+    std::printf("[ info     ] no AVX2 sweep here: bonds two and one at a time only\n");
   int64_t mismatches = 0, first_bad_step = -1, loaded_steps = 0, contact_steps = 0;
   std::string first_bad_field;
   while (two_pass.stepIndex() < two_pass.model().steps) {
     fused.particles().setFusedForces(true, chunk_counts[fused.stepIndex() % 4]);
-    fused.particles().setPackedBonds(fused.stepIndex() % 3 != 2);
+    fused.particles().setBondLanes(lane_counts[fused.stepIndex() % n_lane_counts]);
     fused.step();
     two_pass.step();
     // Every rank runs every step (the steps are collective): no early exit.
@@ -92,7 +100,52 @@ TEST(FusedForces, ABadFusedValueIsAnErrorNamingIt) {
   expectBadSwitchValueIsAnError("ICEDEM_CPU_FUSED", "on");
 }
 
-TEST(FusedForces, ABadPackedValueIsAnErrorNamingIt) {
-  // ICEDEM_CPU_PACKED too (bonds two at a time or one at a time).
-  expectBadSwitchValueIsAnError("ICEDEM_CPU_PACKED", "yes");
+TEST(FusedForces, ABadLanesValueIsAnErrorNamingIt) {
+  // ICEDEM_CPU_LANES chooses among paths of the same bits: 3 (or "yes") must
+  // not silently pick one; 1 and 2 run on any processor.
+  const Communicator comm = Communicator::world();
+  const Config c = loadConfig(ICEDEM_SOURCE_DIR "/tests/cases/tiny.toml");
+  RunOptions ro;
+  ro.write_history = false;
+  ro.progress = false;
+  for (const char* bad : {"3", "yes"}) {
+    ASSERT_EQ(setenv("ICEDEM_CPU_LANES", bad, 1), 0);
+    try {
+      Simulation sim(c, comm, ro);
+      ADD_FAILURE() << "ICEDEM_CPU_LANES=" << bad << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("ICEDEM_CPU_LANES"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("1, 2 or 4"), std::string::npos) << e.what();
+    }
+  }
+  for (const char* good : {"1", "2"}) {
+    ASSERT_EQ(setenv("ICEDEM_CPU_LANES", good, 1), 0);
+    Simulation sim(c, comm, ro);
+    EXPECT_EQ(sim.particles().bondLanes(), std::atoi(good));
+  }
+  // 4 runs where the AVX2 sweep does, and is an error naming AVX2 elsewhere.
+  ASSERT_EQ(setenv("ICEDEM_CPU_LANES", "4", 1), 0);
+  if (fusedSweepAvx2Runs()) {
+    Simulation sim(c, comm, ro);
+    EXPECT_EQ(sim.particles().bondLanes(), 4);
+  } else {
+    try {
+      Simulation sim(c, comm, ro);
+      ADD_FAILURE() << "ICEDEM_CPU_LANES=4 was accepted without the AVX2 sweep";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("AVX2"), std::string::npos) << e.what();
+    }
+  }
+  unsetenv("ICEDEM_CPU_LANES");
+  // The knob it replaced is an error naming its successor, not ignored.
+  ASSERT_EQ(setenv("ICEDEM_CPU_PACKED", "1", 1), 0);
+  try {
+    Simulation sim(c, comm, ro);
+    ADD_FAILURE() << "ICEDEM_CPU_PACKED=1 was silently ignored";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("ICEDEM_CPU_LANES"), std::string::npos) << e.what();
+  }
+  unsetenv("ICEDEM_CPU_PACKED");
+  // Unset: the widest this processor runs.
+  EXPECT_EQ(Simulation(c, comm, ro).particles().bondLanes(), fusedSweepAvx2Runs() ? 4 : 2);
 }

@@ -2,7 +2,7 @@
 /// \file vec3.hpp
 /// A 3-vector usable on host and device (no STL), over a scalar type R:
 /// double everywhere (Vec3), and on the CPU also lanes::Double2, two
-/// vectors at a time (core/double2.hpp), so that a law written once over R
+/// vectors at a time (core/packed_double.hpp), so that a law written once over R
 /// runs on both (physics/parallel_bond.hpp).
 #include <cmath>
 

@@ -26,7 +26,10 @@ namespace icedem {
 /// state, and kReadAhead, the next bond slot's status and partner loaded a
 /// bond early; the same values, so the same bits).
 struct PlainLoads {
-  static constexpr bool kReadAhead = false;  ///< BondForceSumT: no read-ahead
+  /// BondForceSumT: no read-ahead. (An enumerator, not a static constexpr
+  /// member: the AVX2 sweep is built with -fno-weak, under which GCC refuses
+  /// inline variables; src/cpu/fused_sweep_avx2.cpp.)
+  enum : bool { kReadAhead = false };
   template <class T>
   ICEDEM_HD ICEDEM_INLINE static T at(const T* a, int i) {
     return a[i];

@@ -112,7 +112,7 @@ struct BondPairPass {
   }
 
   /// Bonded pairs k and k + 1 at once, with the same bits as one at a time
-  /// (core/double2.hpp: each lane runs the scalar operations): the two
+  /// (core/packed_double.hpp: each lane runs the scalar operations): the two
   /// pairs' kinematics and the bond law (stepBond's pairKinematics and
   /// parallelBond, the same templates) in the two lanes of packed doubles,
   /// then each bond's failure law and stores as operator() makes them. The
@@ -171,6 +171,80 @@ struct BondPairPass {
     finish(b0, a0, f0, was0, st0, F0);
     finish(b1, a1, f1, was1, st1, F1);
   }
+
+#if defined(__AVX__)
+  /// Bonded pairs k .. k + 3 at once in the four lanes of lanes::Double4,
+  /// with the same bits as one at a time (core/packed_double.hpp), as two() does for
+  /// two. Compiled only where the translation unit is built for AVX
+  /// (src/cpu/fused_sweep_avx2.cpp, -mavx2): elsewhere the 256-bit vectors
+  /// would be two SSE2 halves, measured no faster than two() (four as two
+  /// halves, docs/benchmarks.md "Contact slots found from the last
+  /// gather"). With 256-bit instructions the law's divisions and square
+  /// roots go four to an instruction (docs/benchmarks.md "Bonds four at a
+  /// time"). A pair already broken among the four leaves them to two().
+  void four(int k) const {
+    BondPair b[4];
+    for (int u = 0; u < 4; ++u) b[u] = q.bond_pairs[k + u];
+    if (p.bond_status[b[0].s0] != kBondIntact || p.bond_status[b[1].s0] != kBondIntact ||
+        p.bond_status[b[2].s0] != kBondIntact || p.bond_status[b[3].s0] != kBondIntact) {
+      two(k);
+      two(k + 2);
+      return;
+    }
+    using lanes::Double4;
+    bool a[4];
+    int i[4], j[4];
+    for (int u = 0; u < 4; ++u) {
+      a[u] = p.gid[b[u].e0] < p.gid[b[u].e1];
+      i[u] = a[u] ? b[u].e0 : b[u].e1;
+      j[u] = a[u] ? b[u].e1 : b[u].e0;
+    }
+    const PairKinematicsT<Double4> kin = pairKinematicsOf(
+        lanes::pack(positionOf(p, i[0]), positionOf(p, i[1]), positionOf(p, i[2]),
+                    positionOf(p, i[3])),
+        lanes::pack(positionOf(p, j[0]), positionOf(p, j[1]), positionOf(p, j[2]),
+                    positionOf(p, j[3])),
+        lanes::pack(velocityOf(p, i[0]), velocityOf(p, i[1]), velocityOf(p, i[2]),
+                    velocityOf(p, i[3])),
+        lanes::pack(velocityOf(p, j[0]), velocityOf(p, j[1]), velocityOf(p, j[2]),
+                    velocityOf(p, j[3])),
+        lanes::pack(spinOf(p, i[0]), spinOf(p, i[1]), spinOf(p, i[2]), spinOf(p, i[3])),
+        lanes::pack(spinOf(p, j[0]), spinOf(p, j[1]), spinOf(p, j[2]), spinOf(p, j[3])), s.radius);
+    BondState was[4], st[4];
+    for (int u = 0; u < 4; ++u) was[u] = loadBond(p, b[u].s0);
+    BondStateT<Double4> s4;
+    s4.us = lanes::pack(was[0].us, was[1].us, was[2].us, was[3].us);
+    s4.tn = Double4::of(was[0].tn, was[1].tn, was[2].tn, was[3].tn);
+    s4.ts = lanes::pack(was[0].ts, was[1].ts, was[2].ts, was[3].ts);
+    const BondLoadT<Double4> L =
+        parallelBond(s.bond, kin.n, kin.dist, kin.v_rel, kin.w_rel, s4, s.dt, kin.spin_n);
+    int f[4];
+    bool all = true;
+    for (int u = 0; u < 4; ++u) {
+      st[u] = was[u];
+      st[u].us = lanes::lane(s4.us, u);
+      st[u].tn = s4.tn.v[u];
+      st[u].ts = lanes::lane(s4.ts, u);
+      f[u] = bondFailure(s, st[u], L.sigma.v[u], L.tau.v[u], L.sigma_c.v[u], L.open_n.v[u],
+                         L.open_s.v[u]);
+      all = all && f[u] == kFailNone;
+    }
+    BondForces F[4];
+    if (all) {
+      const BondForcesT<Double4> G =
+          bondForces(L, Double4::of(st[0].damage, st[1].damage, st[2].damage, st[3].damage),
+                     s.radius, s.radius, kin.n);
+      for (int u = 0; u < 4; ++u) F[u] = lanes::lane(G, u);
+    } else {
+      for (int u = 0; u < 4; ++u)
+        if (f[u] == kFailNone) {
+          F[u] = bondForces(lanes::lane(L, u), st[u].damage, s.radius, s.radius,
+                            lanes::lane(kin.n, u));
+        }
+    }
+    for (int u = 0; u < 4; ++u) finish(b[u], a[u], f[u], was[u], st[u], F[u]);
+  }
+#endif
 
   /// Stores one evaluated bond: each end's contribution when it holds, the
   /// state into both ends' slots, a break into both.
@@ -407,10 +481,11 @@ struct FusedForces {
   /// measured (docs/benchmarks.md) 32 to 512 gave the same, 2048 lost most
   /// of the gain, and 1 (each particle's pairs, then its gather) was 8-16 %
   /// slower than the two passes: three short loops a particle.
-  static constexpr int block = 128;
-  /// Bond pairs two at a time (BondPairPass::two; ICEDEM_CPU_PACKED), the
-  /// same bits as one at a time.
-  bool packed = true;
+  enum { block = 128 };  // not an inline variable: fused_sweep_avx2.cpp is -fno-weak
+  /// Bond pairs a time: 1, 2 (BondPairPass::two) or 4 (BondPairPass::four,
+  /// only in the AVX2 build of the sweep: fusedSweepAvx2); ICEDEM_CPU_LANES.
+  /// The same bits whichever.
+  int lanes = 2;
   /// Phase 1 over positions [a, b), block by block: the block's pairs, then
   /// the gathers of its positions, except those that read a pair below
   /// `done`, another chunk's (`done` is a; the first chunk passes the call's
@@ -423,7 +498,11 @@ struct FusedForces {
       const int k1 = k0 + block < b ? k0 + block : b;
       int mb = f.bond_at[k0];
       const int eb = f.bond_at[k1];
-      if (packed)
+#if defined(__AVX__)
+      if (lanes == 4)
+        for (; mb + 3 < eb; mb += 4) bonds.four(mb);
+#endif
+      if (lanes >= 2)
         for (; mb + 1 < eb; mb += 2) bonds.two(mb);
       for (; mb < eb; ++mb) bonds(mb);
       for (int m = f.contact_at[k0], e = f.contact_at[k1]; m < e; ++m) contacts(m);
@@ -438,5 +517,12 @@ struct FusedForces {
       if (f.lo[k] < done) gather(k);
   }
 };
+
+/// The fused sweep's phase 1 (FusedForces::sweep) built for AVX2
+/// (src/cpu/fused_sweep_avx2.cpp, -mavx2 -fno-weak), where `lanes` 4 takes
+/// the bonds four at a time. Call only where fusedSweepAvx2Runs().
+void fusedSweepAvx2(const FusedForces& body, int a, int b, int done);
+/// Whether this build has the AVX2 sweep and this processor runs it.
+bool fusedSweepAvx2Runs();
 
 }  // namespace icedem
