@@ -24,6 +24,17 @@ class ScratchArray {
     if (this != &o) reserve(o.m_size);
     return *this;
   }
+  // Moved, the contents go along (ContactRecordBuffers keeps the last
+  // step's records through a move; a copy has room only).
+  ScratchArray(ScratchArray&& o) noexcept : m_data(std::move(o.m_data)), m_size(o.m_size) {
+    o.m_size = 0;
+  }
+  ScratchArray& operator=(ScratchArray&& o) noexcept {
+    m_data = std::move(o.m_data);
+    m_size = o.m_size;
+    o.m_size = 0;
+    return *this;
+  }
   void reserve(size_t n) {
     if (n <= m_size) return;
     m_data.reset(new T[n]);
@@ -34,6 +45,37 @@ class ScratchArray {
  private:
   std::unique_ptr<T[]> m_data;
   size_t m_size = 0;
+};
+
+/// Two record buffers, this step's and the last step's, swapped by flip().
+/// A copy (of a ParticleSystem) has room but no records: its first step
+/// reads the histories from the slots (previous() is null), as the first
+/// step after a build does.
+struct ContactRecordBuffers {
+  ScratchArray<ContactRecord> buffer[2];
+  int current = 0;
+  bool current_written = false;  ///< a step has begun since the build or copy
+  bool previous_valid = false;   ///< the other buffer holds the last step's records
+  ContactRecordBuffers() = default;
+  ContactRecordBuffers(const ContactRecordBuffers& o) : buffer{o.buffer[0], o.buffer[1]} {}
+  ContactRecordBuffers& operator=(const ContactRecordBuffers& o) {
+    if (this != &o) *this = ContactRecordBuffers(o);
+    return *this;
+  }
+  ContactRecordBuffers& operator=(ContactRecordBuffers&&) = default;
+  ContactRecordBuffers(ContactRecordBuffers&&) = default;
+  void reserve(size_t n) {
+    buffer[0].reserve(n);
+    buffer[1].reserve(n);
+    current_written = previous_valid = false;
+  }
+  void flip() {
+    previous_valid = current_written;
+    current ^= 1;
+    current_written = true;
+  }
+  ContactRecord* now() { return buffer[current].data(); }
+  const ContactRecord* previous() { return previous_valid ? buffer[current ^ 1].data() : nullptr; }
 };
 
 class PairLists {
@@ -56,8 +98,12 @@ class PairLists {
   int positionBegin(int part) const { return m_position_begin[part]; }
   FusedSchedule schedule() const;
 
-  /// Starts a step (before the first pair pass).
-  void beginStep() { m_record_count = 0; }
+  /// Starts a step (before the first pair pass): this step's records go to
+  /// the other buffer, the last step's stay readable (PairView::prev_records).
+  void beginStep() {
+    m_record_count = 0;
+    m_records.flip();
+  }
   PairView view();
 
   /// Whether the lists were built for this many owned and total particles.
@@ -86,7 +132,7 @@ class PairLists {
   void buildLowestPositions();
   // Only the records of touching pairs are written: the pages of the
   // unused rest are never touched.
-  ScratchArray<ContactRecord> m_records;
+  ContactRecordBuffers m_records;
   int32_t m_record_count = 0;
   int m_bond_begin[3] = {0, 0, 0}, m_contact_begin[3] = {0, 0, 0};
   int m_position_begin[3] = {0, 0, 0};

@@ -135,20 +135,24 @@ PairView PairLists::view() {
   q.nbr_end = m_nbr_end.data();
   q.contact_rec = m_contact_rec.data();
   q.contact_hint = m_contact_hint.data();
-  q.records = m_records.data();
+  q.records = m_records.now();
+  q.prev_records = m_records.previous();
   q.record_count = &m_record_count;
   return q;
 }
 
 double PairLists::bytesPerParticle() {
   // Bond records and causes per slot, a neighbour end per slot, half the
-  // bonds and neighbours as pairs (with their two slot hints), a record for
-  // every pair that can hold a contact slot (the records of pairs apart are
-  // never touched), and the fused sweep's four words per position.
+  // bonds and neighbours as pairs (with their two slot hints), two records
+  // (this step's, the last step's) for every pair that can hold a contact
+  // slot (the records of pairs apart are never touched), and the fused
+  // sweep's four words per position.
   const double bond = kMaxBonds * (sizeof(BondEnd) + 1.0) + kMaxBonds / 2.0 * sizeof(BondPair);
   const double pairs = kMaxNeighbors / 2.0 * (sizeof(ContactPair) + 4.0 + 2.0);
   const double schedule = 4 * sizeof(int32_t);  // order, bond_at, contact_at, lo
-  return bond + kMaxNeighbors * 4.0 + pairs + kMaxContacts / 2.0 * sizeof(ContactRecord) + schedule;
+  // Records: this step's and the last step's (ContactRecordBuffers).
+  return bond + kMaxNeighbors * 4.0 + pairs + 2 * kMaxContacts / 2.0 * sizeof(ContactRecord) +
+         schedule;
 }
 
 }  // namespace icedem

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -664,11 +665,23 @@ TEST(ForceSums, PairOnceEqualsComputeForcesOnEveryParticle) {
       return partners;
     };
     std::vector<int64_t> slots = centreSlots();
+    // A copy made while the histories build up (the contacts here last to
+    // step ~6): a ParticleSystem copies its pair lists without the last
+    // step's records (PairLists' ContactRecordBuffers), so the copy's first
+    // step reads the histories from the slots, the later ones from its own
+    // records, and it must go on with the same bits.
+    std::unique_ptr<ParticleSystem> copy;
     for (int n = 0; n < 60; ++n) {
+      if (n == 2) copy = std::make_unique<ParticleSystem>(once);
       step(once, s);
       step(each, s);
       const std::string diff = differingArrays(once.host(), each.host());
       ASSERT_TRUE(diff.empty()) << model << " step " << n << ": " << diff << " differ";
+      if (copy) {
+        step(*copy, s);
+        const std::string cdiff = differingArrays(once.host(), copy->host());
+        ASSERT_TRUE(cdiff.empty()) << model << " step " << n << ", the copy: " << cdiff;
+      }
       failures += once.counts().failures;
       overflow += once.counts().overflow;
       double hist = 0.0;

@@ -288,18 +288,33 @@ struct BondPairPass {
   }
 };
 
-/// The history particle i keeps for partner gj (zero without a slot) and
-/// the slot holding it (-1), found from the end's hint (kHintUnknown: by
-/// searching the slots, as findContactSlot). The hint is what the end's
-/// last gather filed, and nothing writes a particle's contact slots between
-/// its gather and the next step's pair pass but the rebuild, which resets
-/// the hints: so a slot hint holds gj and kHintAbsent means no slot does,
-/// and the slot found is the one the search finds. A hint that does not
-/// hold gj (it cannot happen) falls back on the search.
-inline Vec3 contactHistory(const ParticleView& p, int i, int64_t gj, int8_t hint, int32_t& slot) {
+/// The history particle i (end `end` of its pair) keeps for partner gj (zero
+/// without a slot) and the slot holding it (-1), found from the end's hint:
+/// the hint is what the end's last gather filed, and nothing writes a
+/// particle's contact slots between its gather and the next step's pair
+/// pass but the rebuild, which resets the hints (kHintUnknown: search the
+/// slots, as findContactSlot). So kHintAbsent means no slot holds gj, and a
+/// slot hint means that slot holds gj with the history the gather filed
+/// there, which is the `ds` of the pair's record of the last evaluation
+/// (`prev_rc`, the pair's contact_rec then): read from there, one record in
+/// the order the pass wrote them, instead of a slot's partner and three
+/// history components in four arrays (a particle's 16 slots each; the
+/// pass's most waited-on loads, docs/benchmarks.md "Contact histories from
+/// the last records"). The same bits: the gather copied them from that
+/// record. Without last records (the first step after a copy of the lists)
+/// the slot is read and checked, and a hint that does not hold gj (it
+/// cannot happen) falls back on the search.
+inline Vec3 contactHistory(const ParticleView& p, const PairView& q, int i, int64_t gj, int8_t hint,
+                           int32_t prev_rc, int end, int32_t& slot) {
   if (hint == kHintAbsent) {
     slot = -1;
-  } else if (hint >= 0 && p.contact_partner[contactSlot(p, i, hint)] == gj) {
+    return {0.0, 0.0, 0.0};
+  }
+  if (hint >= 0 && q.prev_records && prev_rc >= 0) {
+    slot = hint;
+    return q.prev_records[(prev_rc >> 1) + ((prev_rc & 1) ? end : 0)].ds;
+  }
+  if (hint >= 0 && p.contact_partner[contactSlot(p, i, hint)] == gj) {
     slot = hint;
   } else {
     int free_c;
@@ -335,15 +350,17 @@ struct ContactPairPass {
     const int a = e0_is_a ? c.e0 : c.e1, b = e0_is_a ? c.e1 : c.e0;
     const double r = s.radius;
     const double ddx = p.x[b] - p.x[a], ddy = p.y[b] - p.y[a], ddz = p.z[b] - p.z[a];
+    const int32_t prev_rc = q.contact_rec[k];  // the last evaluation's (contactHistory)
     q.contact_rec[k] = -1;
     if (!(ddx * ddx + ddy * ddy + ddz * ddz < 4.0 * r * r)) return;
     const PairKinematics kin = pairKinematics(p, a, b, r);
     const double overlap = 2.0 * r - kin.dist;
     if (!(overlap > 0.0)) return;
     int32_t slot0, slot1 = -1;
-    const Vec3 ds0 = contactHistory(p, c.e0, g1, q.contact_hint[2 * k], slot0);
+    const Vec3 ds0 = contactHistory(p, q, c.e0, g1, q.contact_hint[2 * k], prev_rc, 0, slot0);
     Vec3 ds1 = ds0;
-    if (c.two_sided) ds1 = contactHistory(p, c.e1, g0, q.contact_hint[2 * k + 1], slot1);
+    if (c.two_sided)
+      ds1 = contactHistory(p, q, c.e1, g0, q.contact_hint[2 * k + 1], prev_rc, 1, slot1);
     const bool diverged = !sameBits(ds0, ds1);
     const int32_t need = diverged ? 2 : 1;
     // One atomic add (OpenMP threads share the counter; relaxed order: the

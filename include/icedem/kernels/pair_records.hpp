@@ -59,7 +59,12 @@ struct PairView {
   /// pair's history after the last gather (kHintUnknown after a build).
   int8_t* contact_hint = nullptr;
   ContactRecord* records = nullptr;  ///< 2 per contact pair at most
-  int32_t* record_count = nullptr;   ///< records handed out this step
+  /// The records of the last evaluation with these lists, which the gather
+  /// filed into the slots the hints name (contactHistory reads a history
+  /// from here rather than from the slots); null when there were none (the
+  /// first step after a copy of the lists): the slots are read.
+  const ContactRecord* prev_records = nullptr;
+  int32_t* record_count = nullptr;  ///< records handed out this step
 };
 
 /// The fused sweep's schedule (PairLists::build), per evaluator position k:
