@@ -42,7 +42,7 @@ bool fusedSweepAvx2Runs() {
 int ParticleSystem::bondLanesFromEnvironment() {
   const int widest = fusedSweepAvx2Runs() ? 4 : 2;
   // The knob this one replaced: not silently ignored.
-  if (const char* old = std::getenv("ICEDEM_CPU_PACKED"))
+  if (const char* old = std::getenv("ICEDEM_CPU_PACKED"); old && *old)
     throw ConfigError("ICEDEM_CPU_PACKED", "\"" + std::string(old) + "\"",
                       "is no longer read: ICEDEM_CPU_LANES chooses the bonds a time (1, 2 or 4; "
                       "PACKED=0 was 1, PACKED=1 was 2); unset ICEDEM_CPU_PACKED");
