@@ -112,7 +112,8 @@ ForceShape defaultShape() { return ForceShape{}; }
 std::vector<ForceShape> candidates() {
   std::vector<ForceShape> c;
   // lb4r, b128r: the two fastest of the H100 and H200 (lb4, b128) with the
-  // read-only loads, built 2026-12-25 and not yet measured on a GPU
+  // read-only loads; lb4r is the Bohai case's best on both (docs/benchmarks.md
+  // runs 9 and 10); at ~100k elements b128 won (runs 6-8, before b128r existed)
   for (const char* n : {"lb4", "lb5", "lb4s", "lb5s", "lb6s", "b128", "lb4r", "b128r"}) {
     ForceShape s;
     parseShapeName(n, s);

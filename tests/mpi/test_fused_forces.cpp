@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -108,15 +109,20 @@ TEST(FusedForces, ABadLanesValueIsAnErrorNamingIt) {
   RunOptions ro;
   ro.write_history = false;
   ro.progress = false;
-  for (const char* bad : {"3", "yes"}) {
-    ASSERT_EQ(setenv("ICEDEM_CPU_LANES", bad, 1), 0);
+  // Constructing a Simulation must throw a ConfigError whose text has
+  // every one of `needles`; `what` says which setting was accepted.
+  auto expectRefused = [&](const std::string& what, std::initializer_list<const char*> needles) {
     try {
       Simulation sim(c, comm, ro);
-      ADD_FAILURE() << "ICEDEM_CPU_LANES=" << bad << " was accepted";
+      ADD_FAILURE() << what << " was accepted";
     } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("ICEDEM_CPU_LANES"), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("1, 2 or 4"), std::string::npos) << e.what();
+      for (const char* needle : needles)
+        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
+  };
+  for (const char* bad : {"3", "yes"}) {
+    ASSERT_EQ(setenv("ICEDEM_CPU_LANES", bad, 1), 0);
+    expectRefused(std::string("ICEDEM_CPU_LANES=") + bad, {"ICEDEM_CPU_LANES", "1, 2 or 4"});
   }
   for (const char* good : {"1", "2"}) {
     ASSERT_EQ(setenv("ICEDEM_CPU_LANES", good, 1), 0);
@@ -129,22 +135,12 @@ TEST(FusedForces, ABadLanesValueIsAnErrorNamingIt) {
     Simulation sim(c, comm, ro);
     EXPECT_EQ(sim.particles().bondLanes(), 4);
   } else {
-    try {
-      Simulation sim(c, comm, ro);
-      ADD_FAILURE() << "ICEDEM_CPU_LANES=4 was accepted without the AVX2 sweep";
-    } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("AVX2"), std::string::npos) << e.what();
-    }
+    expectRefused("ICEDEM_CPU_LANES=4 without the AVX2 sweep", {"AVX2"});
   }
   unsetenv("ICEDEM_CPU_LANES");
   // The knob it replaced is an error naming its successor, not ignored.
   ASSERT_EQ(setenv("ICEDEM_CPU_PACKED", "1", 1), 0);
-  try {
-    Simulation sim(c, comm, ro);
-    ADD_FAILURE() << "ICEDEM_CPU_PACKED=1 was silently ignored";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("ICEDEM_CPU_LANES"), std::string::npos) << e.what();
-  }
+  expectRefused("ICEDEM_CPU_PACKED=1 (silently ignored)", {"ICEDEM_CPU_LANES"});
   unsetenv("ICEDEM_CPU_PACKED");
   // Unset: the widest this processor runs.
   EXPECT_EQ(Simulation(c, comm, ro).particles().bondLanes(), fusedSweepAvx2Runs() ? 4 : 2);
