@@ -27,10 +27,11 @@ using launch_tuning::ForceShape;
 void ParticleSystemGPU::Device::launchForces(const ForceShape& shape, const ParticleView& view,
                                              const StepParams& s, const int32_t* list, int n) {
   if (shape.bounds > 0)
-    phys->computeForcesBounded(view, s, shape.bounds, shape.split, shape.readonly, list, n, stream);
+    phys->computeForcesBounded(view, s, shape.bounds, shape.split, shape.readonly, shape.prefetch,
+                               list, n, stream);
   else
     phys->computeForces(view, s, gpu::plainLaunch(shape, prop.multiProcessorCount), shape.readonly,
-                        list, n, stream);
+                        shape.prefetch, list, n, stream);
 }
 
 std::vector<std::vector<double>> ParticleSystemGPU::Device::timeForceShapes(

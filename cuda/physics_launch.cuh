@@ -27,15 +27,16 @@ struct PhysicsLaunchers {
   /// every owned particle when list is null (n is then ignored).
   /// \param shape  block, grid cap and L1 carveout (ICEDEM_GPU_FORCE_*; docs/gpu.md)
   /// \param readonly  the read-only arrays through ld.global.nc (read_only_loads.cuh)
+  /// \param prefetch  with readonly, 1 or 2: the next bond's lines into L1 or L2 (0: none)
   void (*computeForces)(const ParticleView& v, const StepParams& s, const LaunchShape& shape,
-                        bool readonly, const int32_t* list, int n, cudaStream_t st);
+                        bool readonly, int prefetch, const int32_t* list, int n, cudaStream_t st);
   /// The same with __launch_bounds__(128, min_blocks), min_blocks 4, 5 or
   /// 6: at most 128, 102 or 85 registers a thread, for more resident warps
   /// (ICEDEM_GPU_FORCE_BOUNDS; the default, docs/gpu.md). split: the bond
   /// and the contact half as two kernels (ICEDEM_GPU_FORCE_SPLIT); readonly
-  /// (not with split): as computeForces's.
+  /// and prefetch (not with split): as computeForces's.
   void (*computeForcesBounded)(const ParticleView& v, const StepParams& s, int min_blocks,
-                               bool split, bool readonly, const int32_t* list, int n,
+                               bool split, bool readonly, int prefetch, const int32_t* list, int n,
                                cudaStream_t st);
   void (*kick)(const ParticleView& v, const StepParams& s, cudaStream_t st);
   /// One thread: the pile's load over the `*count` particles of `touching`

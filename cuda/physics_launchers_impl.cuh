@@ -50,10 +50,15 @@ void plainOver(const ParticleView& v, const Body& body, const LaunchShape& shape
   else
     forEachDevice(n, local(OverList<Body>{list, body}), st, shape);
 }
-// readonly: the read-only arrays through ld.global.nc (read_only_loads.cuh).
+// readonly: the read-only arrays through ld.global.nc; prefetch (with
+// readonly) 1 or 2: the next bond's lines into L1 or L2 (read_only_loads.cuh).
 void computeForcesLaunch(const ParticleView& v, const StepParams& s, const LaunchShape& shape,
-                         bool readonly, const int32_t* list, int n, cudaStream_t st) {
-  if (readonly)
+                         bool readonly, int prefetch, const int32_t* list, int n, cudaStream_t st) {
+  if (readonly && prefetch == 1)
+    plainOver(v, ComputeForcesT<PrefetchLoads<1>>{v, s}, shape, list, n, st);
+  else if (readonly && prefetch == 2)
+    plainOver(v, ComputeForcesT<PrefetchLoads<2>>{v, s}, shape, list, n, st);
+  else if (readonly)
     plainOver(v, ComputeForcesT<ReadOnlyLoads>{v, s}, shape, list, n, st);
   else
     plainOver(v, ComputeForces{v, s}, shape, list, n, st);
@@ -69,10 +74,19 @@ void boundedOver(const ParticleView& v, const Body& body, const int32_t* list, i
 // split: the bond half and the contact half as two kernels, in that order
 // on the stream (the same sums, fewer registers each).
 // readonly (never with split: launch_tuning::readKnobs refuses it): the
-// read-only arrays through ld.global.nc (read_only_loads.cuh).
+// read-only arrays through ld.global.nc, and with prefetch 1 or 2 the next
+// bond's lines into L1 or L2 (read_only_loads.cuh).
 template <int MinBlocks>
 void forcesBounded(const ParticleView& v, const StepParams& s, bool split, bool readonly,
-                   const int32_t* list, int n, cudaStream_t st) {
+                   int prefetch, const int32_t* list, int n, cudaStream_t st) {
+  if (readonly && prefetch == 1) {
+    boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<1>>{v, s}, list, n, st);
+    return;
+  }
+  if (readonly && prefetch == 2) {
+    boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<2>>{v, s}, list, n, st);
+    return;
+  }
   if (readonly) {
     boundedOver<MinBlocks>(v, ComputeForcesT<ReadOnlyLoads>{v, s}, list, n, st);
     return;
@@ -85,17 +99,17 @@ void forcesBounded(const ParticleView& v, const StepParams& s, bool split, bool 
   boundedOver<MinBlocks>(v, ContactForceSum{v, s}, list, n, st);
 }
 void computeForcesBoundedLaunch(const ParticleView& v, const StepParams& s, int min_blocks,
-                                bool split, bool readonly, const int32_t* list, int n,
+                                bool split, bool readonly, int prefetch, const int32_t* list, int n,
                                 cudaStream_t st) {
   switch (min_blocks) {
     case 5:
-      forcesBounded<5>(v, s, split, readonly, list, n, st);
+      forcesBounded<5>(v, s, split, readonly, prefetch, list, n, st);
       break;
     case 6:
-      forcesBounded<6>(v, s, split, readonly, list, n, st);
+      forcesBounded<6>(v, s, split, readonly, prefetch, list, n, st);
       break;
     default:
-      forcesBounded<4>(v, s, split, readonly, list, n, st);
+      forcesBounded<4>(v, s, split, readonly, prefetch, list, n, st);
   }
 }
 

@@ -12,9 +12,20 @@
 /// bond loop also reads the next slot's status and partner a bond ahead
 /// (kReadAhead). Force shapes with the suffix "r" (lb4r, b128r;
 /// ICEDEM_GPU_FORCE_READONLY) use it.
+///
+/// PrefetchLoads adds prefetches: the bond loop reads status and partner
+/// two slots ahead and, while bond k is evaluated, asks for the lines of
+/// bond k + 1's partner (position, velocity, spin, gid) and state (the
+/// eight doubles loadBond reads first) to be brought into L1 (level 1) or
+/// L2 (level 2). A prefetch holds no register and returns nothing: the
+/// loads that follow read the same values, so the same bits; what it can
+/// change is how long they wait (run 5: the kernel is latency-bound, half
+/// its stalls on global loads). Shapes with the suffix "rp1" / "rp2"
+/// (ICEDEM_GPU_FORCE_PREFETCH).
 #include <cuda_runtime.h>
 
 #include "icedem/core/hd.hpp"
+#include "icedem/particle_view.hpp"
 
 namespace icedem {
 namespace gpu {
@@ -22,7 +33,7 @@ namespace gpu {
 struct ReadOnlyLoads {
   /// BondForceSumT reads the next bond slot's status and partner ahead
   /// (kernels/forces.hpp): the same values, loaded a bond earlier.
-  enum : bool { kReadAhead = true };  // an enumerator, as PlainLoads's
+  enum : bool { kReadAhead = true, kPrefetch = false };  // enumerators, as PlainLoads's
   template <class T>
   ICEDEM_HD ICEDEM_INLINE static T at(const T* a, int i) {
 #if defined(__CUDA_ARCH__)
@@ -30,6 +41,32 @@ struct ReadOnlyLoads {
 #else
     return a[i];  // the host build of the launchers (the emulated GPU): plain
 #endif
+  }
+};
+
+/// ReadOnlyLoads with the next bond's lines prefetched into L1 (Level 1) or
+/// L2 (Level 2).
+template <int Level>
+struct PrefetchLoads : ReadOnlyLoads {
+  static_assert(Level == 1 || Level == 2, "prefetch into L1 or L2");
+  enum : bool { kReadAhead = true, kPrefetch = true };
+  ICEDEM_HD ICEDEM_INLINE static void line(const void* a) {
+#if defined(__CUDA_ARCH__)
+    if constexpr (Level == 1)
+      asm volatile("prefetch.L1 [%0];" ::"l"(a));  // generic address
+    else
+      asm volatile("prefetch.L2 [%0];" ::"l"(a));
+#else
+    (void)a;      // the emulated GPU: nothing to prefetch
+#endif
+  }
+  /// What bond slot `slot` (partner local index j) will read first.
+  ICEDEM_HD ICEDEM_INLINE static void prefetchBond(const ParticleView& p, int slot, int j) {
+    const void* const lines[] = {
+        p.x + j,       p.y + j,     p.z + j,       p.vx + j,      p.vy + j,      p.vz + j,
+        p.wx + j,      p.wy + j,    p.wz + j,      p.gid + j,     p.us_x + slot, p.us_y + slot,
+        p.us_z + slot, p.tn + slot, p.ts_x + slot, p.ts_y + slot, p.ts_z + slot, p.d0 + slot};
+    for (const void* a : lines) line(a);
   }
 };
 

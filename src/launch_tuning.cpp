@@ -29,7 +29,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 std::string ForceShape::name() const {
-  const char* r = readonly ? "r" : "";
+  const std::string r =
+      std::string(readonly ? "r" : "") + (prefetch > 0 ? "p" + std::to_string(prefetch) : "");
   if (bounds > 0) return "lb" + std::to_string(bounds) + (split ? "s" : "") + r;
   std::string n = "b" + std::to_string(block);
   if (blocks_per_sm != 0 || carveout != -1)
@@ -38,7 +39,7 @@ std::string ForceShape::name() const {
 }
 
 bool ForceShape::operator==(const ForceShape& o) const {
-  if (bounds != o.bounds || readonly != o.readonly) return false;
+  if (bounds != o.bounds || readonly != o.readonly || prefetch != o.prefetch) return false;
   if (bounds > 0) return split == o.split;
   return block == o.block && blocks_per_sm == o.blocks_per_sm && carveout == o.carveout;
 }
@@ -62,8 +63,15 @@ bool validBlock(int b) { return b >= 32 && b <= 1024 && b % 32 == 0; }
 
 bool parseShapeName(const std::string& whole, ForceShape& out) {
   ForceShape s;
-  // a final "r": the read-only loads (not with a split body: "lb4sr" is no name)
+  // a final "p1" or "p2" after the "r": the prefetch level ("lb4p1" is no name)
   std::string name = whole;
+  if (name.size() > 2 && name[name.size() - 2] == 'p' &&
+      (name.back() == '1' || name.back() == '2')) {
+    s.prefetch = name.back() - '0';
+    name.resize(name.size() - 2);
+    if (name.empty() || name.back() != 'r') return false;
+  }
+  // a final "r": the read-only loads (not with a split body: "lb4sr" is no name)
   s.readonly = !name.empty() && name.back() == 'r';
   if (s.readonly) name.pop_back();
   if (name.rfind("lb", 0) == 0) {
@@ -113,8 +121,10 @@ std::vector<ForceShape> candidates() {
   std::vector<ForceShape> c;
   // lb4r, b128r: the two fastest of the H100 and H200 (lb4, b128) with the
   // read-only loads; lb4r is the Bohai case's best on both (docs/benchmarks.md
-  // runs 9 and 10); at ~100k elements b128 won (runs 6-8, before b128r existed)
-  for (const char* n : {"lb4", "lb5", "lb4s", "lb5s", "lb6s", "b128", "lb4r", "b128r"}) {
+  // runs 9 and 10); at ~100k elements b128 won (runs 6-8, before b128r existed).
+  // lb4rp1, lb4rp2, b128rp2: the same with the next bond prefetched.
+  for (const char* n : {"lb4", "lb5", "lb4s", "lb5s", "lb6s", "b128", "lb4r", "b128r", "lb4rp1",
+                        "lb4rp2", "b128rp2"}) {
     ForceShape s;
     parseShapeName(n, s);
     c.push_back(s);
@@ -154,9 +164,10 @@ Knobs readKnobs(const Environment& env) {
   k.cache_path = cachePath(env);
 
   ForceShape s = defaultShape();
-  const char* const shape_vars[] = {"ICEDEM_GPU_FORCE_BOUNDS",        "ICEDEM_GPU_FORCE_SPLIT",
-                                    "ICEDEM_GPU_FORCE_READONLY",      "ICEDEM_GPU_FORCE_BLOCK",
-                                    "ICEDEM_GPU_FORCE_BLOCKS_PER_SM", "ICEDEM_GPU_FORCE_CARVEOUT"};
+  const char* const shape_vars[] = {"ICEDEM_GPU_FORCE_BOUNDS",   "ICEDEM_GPU_FORCE_SPLIT",
+                                    "ICEDEM_GPU_FORCE_READONLY", "ICEDEM_GPU_FORCE_PREFETCH",
+                                    "ICEDEM_GPU_FORCE_BLOCK",    "ICEDEM_GPU_FORCE_BLOCKS_PER_SM",
+                                    "ICEDEM_GPU_FORCE_CARVEOUT"};
   for (const char* v : shape_vars)
     if (envValue(env, v) && !k.shape_knobs) {
       k.shape_knobs = true;
@@ -183,6 +194,18 @@ Knobs readKnobs(const Environment& env) {
     throw ConfigError("ICEDEM_GPU_FORCE_READONLY", "\"1\"",
                       "the read-only loads have no split variant: unset ICEDEM_GPU_FORCE_SPLIT "
                       "or ICEDEM_GPU_FORCE_READONLY");
+  if (const char* pf = envValue(env, "ICEDEM_GPU_FORCE_PREFETCH")) {
+    const std::string v = pf;
+    if (v != "0" && v != "1" && v != "2")
+      throw ConfigError("ICEDEM_GPU_FORCE_PREFETCH", "\"" + v + "\"",
+                        "must be 0 (none), 1 (the next bond's lines into L1) or 2 (into L2); "
+                        "unset it for the default (0)");
+    s.prefetch = v[0] - '0';
+    if (s.prefetch > 0 && !s.readonly)
+      throw ConfigError("ICEDEM_GPU_FORCE_PREFETCH", "\"" + v + "\"",
+                        "the prefetch comes with the read-only loads: set "
+                        "ICEDEM_GPU_FORCE_READONLY=1, or unset ICEDEM_GPU_FORCE_PREFETCH");
+  }
   // The shape without bounds: meaningless with bounds, so an error there
   // rather than a knob that silently does nothing.
   struct Plain {

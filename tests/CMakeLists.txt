@@ -210,6 +210,12 @@ if(ICEDEM_CUDA)
   set_tests_properties(gpu_tests_readonly PROPERTIES LABELS gpu
                        ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1"
                        SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
+  # ... and with the next bond's lines prefetched (into L1; L2 is the same
+  # code path but the PTX instruction, tools/gpu-check.sh tests both).
+  add_test(NAME gpu_tests_prefetch COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
+  set_tests_properties(gpu_tests_prefetch PROPERTIES LABELS gpu
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1;ICEDEM_GPU_FORCE_PREFETCH=1"
+                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
   # 1 rank and 2 ranks on one GPU write the same history, bit for bit.
   add_test(NAME gpu_history_ranks
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gpu/history_ranks.sh $<TARGET_FILE:icedem>
@@ -242,6 +248,12 @@ if(ICEDEM_CUDA)
   add_test(NAME gpu_emulated_readonly COMMAND gpu_tests_emulated --gtest_filter=CpuVsGpu.*)
   set_tests_properties(gpu_emulated_readonly PROPERTIES LABELS unit
                        ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1")
+  # The prefetching bond loop (status and partner two slots ahead) on the
+  # host, where the prefetch itself is nothing: its order of slots must give
+  # the same bits.
+  add_test(NAME gpu_emulated_prefetch COMMAND gpu_tests_emulated --gtest_filter=CpuVsGpu.*)
+  set_tests_properties(gpu_emulated_prefetch PROPERTIES LABELS unit
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1;ICEDEM_GPU_FORCE_PREFETCH=1")
   # Device memory bandwidth (copy kernel): the ceiling for docs/benchmarks.md.
   add_executable(gpu_bandwidth gpu/bandwidth.cu)
   target_compile_options(gpu_bandwidth PRIVATE -Xcompiler=-Wall,-Wextra $<$<BOOL:${ICEDEM_WERROR}>:-Werror=all-warnings>)

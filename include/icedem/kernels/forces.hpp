@@ -26,10 +26,10 @@ namespace icedem {
 /// state, and kReadAhead, the next bond slot's status and partner loaded a
 /// bond early; the same values, so the same bits).
 struct PlainLoads {
-  /// BondForceSumT: no read-ahead. (An enumerator, not a static constexpr
-  /// member: the AVX2 sweep is built with -fno-weak, under which GCC refuses
-  /// inline variables; src/cpu/fused_sweep_avx2.cpp.)
-  enum : bool { kReadAhead = false };
+  /// BondForceSumT: no read-ahead, no prefetch. (Enumerators, not static
+  /// constexpr members: the AVX2 sweep is built with -fno-weak, under which
+  /// GCC refuses inline variables; src/cpu/fused_sweep_avx2.cpp.)
+  enum : bool { kReadAhead = false, kPrefetch = false };
   template <class T>
   ICEDEM_HD ICEDEM_INLINE static T at(const T* a, int i) {
     return a[i];
@@ -280,15 +280,36 @@ struct BondForceSumT {
     // With Loads::kReadAhead the next slot's status and partner are loaded
     // before this bond is evaluated, so their latency overlaps its work
     // (safe: a bond writes only its own slot's status; the same values).
-    [[maybe_unused]] int status_next = 0, local_next = 0;
+    // With Loads::kPrefetch they are loaded two slots ahead, and the next
+    // bond's partner data and state are prefetched (no registers held,
+    // nothing read into the sums) while this one is evaluated.
+    [[maybe_unused]] int status_next = 0, local_next = 0, status_after = 0, local_after = 0;
     if constexpr (Loads::kReadAhead) {
       status_next = p.bond_status[bondSlot(p, i, 0)];
       local_next = Loads::at(p.bond_local, bondSlot(p, i, 0));
     }
+    if constexpr (Loads::kPrefetch) {
+      status_after = p.bond_status[bondSlot(p, i, 1)];
+      local_after = Loads::at(p.bond_local, bondSlot(p, i, 1));
+    }
     for (int k = 0; k < kMaxBonds; ++k) {
       const int slot = bondSlot(p, i, k);
       int j;
-      if constexpr (Loads::kReadAhead) {
+      if constexpr (Loads::kPrefetch) {
+        // Slot k's status and partner arrived a bond ago, slot k + 1's then
+        // too: its addresses are known, so the prefetch waits on nothing.
+        const int status = status_next;
+        j = local_next;
+        status_next = status_after;
+        local_next = local_after;
+        if (k + 2 < kMaxBonds) {
+          status_after = p.bond_status[bondSlot(p, i, k + 2)];
+          local_after = Loads::at(p.bond_local, bondSlot(p, i, k + 2));
+        }
+        if (k + 1 < kMaxBonds && status_next == kBondIntact && local_next >= 0)
+          Loads::prefetchBond(p, bondSlot(p, i, k + 1), local_next);
+        if (status != kBondIntact) continue;
+      } else if constexpr (Loads::kReadAhead) {
         const int status = status_next;
         j = local_next;
         if (k + 1 < kMaxBonds) {
