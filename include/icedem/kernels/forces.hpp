@@ -402,16 +402,13 @@ struct ContactForceSumT {
         t += cr.torque_b;
       }
       fn_sum += cr.fn;
-      // A slot found holds gj already: only a new contact's partner is
-      // written (8 bytes less traffic a lasting contact, the same memory).
-      const bool found = c >= 0;
-      if (!found) c = free_c;
+      if (c < 0) c = free_c;
       if (c < 0) {
         ++overflow;  // no slot: the history restarts next step (reported)
         continue;
       }
       const int slot = contactSlot(p, i, c);
-      if (!found) p.contact_partner[slot] = gj;
+      p.contact_partner[slot] = gj;
       p.cs_x[slot] = ds.x;
       p.cs_y[slot] = ds.y;
       p.cs_z[slot] = ds.z;

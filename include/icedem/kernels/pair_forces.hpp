@@ -456,8 +456,7 @@ struct GatherForces {
       }
       fn_sum += o.fn;
       int c = end ? o.slot1 : o.slot0;
-      const bool found = c >= 0;  // the slot that holds the pair's history, partner and all
-      if (!found) {
+      if (c < 0) {
         // A new contact: the first free slot now (earlier neighbours of
         // this gather may have taken some), as ComputeForces picks it.
         for (int u = 0; u < kMaxContacts && c < 0; ++u)
@@ -470,7 +469,7 @@ struct GatherForces {
       }
       hint = static_cast<int8_t>(c);
       const int cq = contactSlot(p, i, c);
-      if (!found) p.contact_partner[cq] = p.gid[p.nbr[ns]];  // as ContactForceSum
+      p.contact_partner[cq] = p.gid[p.nbr[ns]];
       p.cs_x[cq] = o.ds.x;
       p.cs_y[cq] = o.ds.y;
       p.cs_z[cq] = o.ds.z;
