@@ -27,7 +27,7 @@ struct PhysicsLaunchers {
   /// every owned particle when list is null (n is then ignored).
   /// \param shape  block, grid cap and L1 carveout (ICEDEM_GPU_FORCE_*; docs/gpu.md)
   /// \param readonly  the read-only arrays through ld.global.nc (read_only_loads.cuh)
-  /// \param prefetch  with readonly, 1 or 2: the next bond's lines into L1 or L2 (0: none)
+  /// \param prefetch  with readonly, 1 to 4: the next bond's lines (PrefetchLoads; 0: none)
   void (*computeForces)(const ParticleView& v, const StepParams& s, const LaunchShape& shape,
                         bool readonly, int prefetch, const int32_t* list, int n, cudaStream_t st);
   /// The same with __launch_bounds__(128, min_blocks), min_blocks 4, 5 or

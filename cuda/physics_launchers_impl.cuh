@@ -51,13 +51,17 @@ void plainOver(const ParticleView& v, const Body& body, const LaunchShape& shape
     forEachDevice(n, local(OverList<Body>{list, body}), st, shape);
 }
 // readonly: the read-only arrays through ld.global.nc; prefetch (with
-// readonly) 1 or 2: the next bond's lines into L1 or L2 (read_only_loads.cuh).
+// readonly) 1 to 4: the next bond's lines (PrefetchLoads, read_only_loads.cuh).
 void computeForcesLaunch(const ParticleView& v, const StepParams& s, const LaunchShape& shape,
                          bool readonly, int prefetch, const int32_t* list, int n, cudaStream_t st) {
   if (readonly && prefetch == 1)
     plainOver(v, ComputeForcesT<PrefetchLoads<1>>{v, s}, shape, list, n, st);
   else if (readonly && prefetch == 2)
     plainOver(v, ComputeForcesT<PrefetchLoads<2>>{v, s}, shape, list, n, st);
+  else if (readonly && prefetch == 3)
+    plainOver(v, ComputeForcesT<PrefetchLoads<3>>{v, s}, shape, list, n, st);
+  else if (readonly && prefetch == 4)
+    plainOver(v, ComputeForcesT<PrefetchLoads<4>>{v, s}, shape, list, n, st);
   else if (readonly)
     plainOver(v, ComputeForcesT<ReadOnlyLoads>{v, s}, shape, list, n, st);
   else
@@ -74,8 +78,8 @@ void boundedOver(const ParticleView& v, const Body& body, const int32_t* list, i
 // split: the bond half and the contact half as two kernels, in that order
 // on the stream (the same sums, fewer registers each).
 // readonly (never with split: launch_tuning::readKnobs refuses it): the
-// read-only arrays through ld.global.nc, and with prefetch 1 or 2 the next
-// bond's lines into L1 or L2 (read_only_loads.cuh).
+// read-only arrays through ld.global.nc, and with prefetch 1 to 4 the next
+// bond's lines (PrefetchLoads, read_only_loads.cuh).
 template <int MinBlocks>
 void forcesBounded(const ParticleView& v, const StepParams& s, bool split, bool readonly,
                    int prefetch, const int32_t* list, int n, cudaStream_t st) {
@@ -85,6 +89,14 @@ void forcesBounded(const ParticleView& v, const StepParams& s, bool split, bool 
   }
   if (readonly && prefetch == 2) {
     boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<2>>{v, s}, list, n, st);
+    return;
+  }
+  if (readonly && prefetch == 3) {
+    boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<3>>{v, s}, list, n, st);
+    return;
+  }
+  if (readonly && prefetch == 4) {
+    boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<4>>{v, s}, list, n, st);
     return;
   }
   if (readonly) {

@@ -13,15 +13,18 @@
 /// (kReadAhead). Force shapes with the suffix "r" (lb4r, b128r;
 /// ICEDEM_GPU_FORCE_READONLY) use it.
 ///
-/// PrefetchLoads adds prefetches: the bond loop reads status and partner
-/// two slots ahead and, while bond k is evaluated, asks for the lines of
-/// bond k + 1's partner (position, velocity, spin, gid) and state (the
-/// eight doubles loadBond reads first) to be brought into L1 (level 1) or
-/// L2 (level 2). A prefetch holds no register and returns nothing: the
-/// loads that follow read the same values, so the same bits; what it can
-/// change is how long they wait (run 5: the kernel is latency-bound, half
-/// its stalls on global loads). Shapes with the suffix "rp1" / "rp2"
-/// (ICEDEM_GPU_FORCE_PREFETCH).
+/// PrefetchLoads adds prefetches. Kinds 1 and 2: the bond loop reads status
+/// and partner two slots ahead and, while bond k is evaluated, asks for the
+/// lines of bond k + 1's partner (position, velocity, spin, gid) and state
+/// (the eight doubles loadBond reads first) to be brought into L1 (kind 1)
+/// or L2 (kind 2). Kinds 3 and 4: bond k + 1's state alone, into L1 or L2:
+/// its addresses need no load, so the loop reads nothing further ahead and
+/// holds no more registers than ReadOnlyLoads (`ptxas -v`: lb4 20 bytes of
+/// spills, as lb4r; kinds 1 and 2 88). A prefetch holds no register and
+/// returns nothing: the loads that follow read the same values, so the same
+/// bits; what it can change is how long they wait (run 5: the kernel is
+/// latency-bound, half its stalls on global loads). Shapes with the suffix
+/// "rp1" to "rp4" (ICEDEM_GPU_FORCE_PREFETCH).
 #include <cuda_runtime.h>
 
 #include "icedem/core/hd.hpp"
@@ -33,7 +36,7 @@ namespace gpu {
 struct ReadOnlyLoads {
   /// BondForceSumT reads the next bond slot's status and partner ahead
   /// (kernels/forces.hpp): the same values, loaded a bond earlier.
-  enum : bool { kReadAhead = true, kPrefetch = false };  // enumerators, as PlainLoads's
+  enum : bool { kReadAhead = true, kPrefetch = false, kPrefetchState = false };  // as PlainLoads's
   template <class T>
   ICEDEM_HD ICEDEM_INLINE static T at(const T* a, int i) {
 #if defined(__CUDA_ARCH__)
@@ -44,15 +47,15 @@ struct ReadOnlyLoads {
   }
 };
 
-/// ReadOnlyLoads with the next bond's lines prefetched into L1 (Level 1) or
-/// L2 (Level 2).
-template <int Level>
+/// ReadOnlyLoads with the next bond's lines prefetched: its partner and
+/// state (Kind 1 into L1, 2 into L2) or its state alone (3 into L1, 4 into L2).
+template <int Kind>
 struct PrefetchLoads : ReadOnlyLoads {
-  static_assert(Level == 1 || Level == 2, "prefetch into L1 or L2");
-  enum : bool { kReadAhead = true, kPrefetch = true };
+  static_assert(Kind >= 1 && Kind <= 4, "prefetch kinds 1 to 4");
+  enum : bool { kReadAhead = true, kPrefetch = Kind <= 2, kPrefetchState = Kind >= 3 };
   ICEDEM_HD ICEDEM_INLINE static void line(const void* a) {
 #if defined(__CUDA_ARCH__)
-    if constexpr (Level == 1)
+    if constexpr (Kind % 2 == 1)
       asm volatile("prefetch.L1 [%0];" ::"l"(a));  // generic address
     else
       asm volatile("prefetch.L2 [%0];" ::"l"(a));
@@ -67,6 +70,11 @@ struct PrefetchLoads : ReadOnlyLoads {
         p.wx + j,      p.wy + j,    p.wz + j,      p.gid + j,     p.us_x + slot, p.us_y + slot,
         p.us_z + slot, p.tn + slot, p.ts_x + slot, p.ts_y + slot, p.ts_z + slot, p.d0 + slot};
     for (const void* a : lines) line(a);
+  }
+  /// What bond slot `slot` will read first of its state.
+  ICEDEM_HD ICEDEM_INLINE static void prefetchState(const ParticleView& p, int slot) {
+    const double* const arrays[] = {p.us_x, p.us_y, p.us_z, p.tn, p.ts_x, p.ts_y, p.ts_z, p.d0};
+    for (const double* a : arrays) line(a + slot);
   }
 };
 

@@ -210,11 +210,16 @@ if(ICEDEM_CUDA)
   set_tests_properties(gpu_tests_readonly PROPERTIES LABELS gpu
                        ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1"
                        SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
-  # ... and with the next bond's lines prefetched (into L1; L2 is the same
-  # code path but the PTX instruction, tools/gpu-check.sh tests both).
+  # ... and with the next bond's lines prefetched: partner and state into
+  # L1 (kind 1), its state alone into L2 (kind 4); kinds 2 and 3 differ from
+  # them in the PTX instruction only (tools/gpu-check.sh tests all four).
   add_test(NAME gpu_tests_prefetch COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
   set_tests_properties(gpu_tests_prefetch PROPERTIES LABELS gpu
                        ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1;ICEDEM_GPU_FORCE_PREFETCH=1"
+                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
+  add_test(NAME gpu_tests_prefetch_state COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
+  set_tests_properties(gpu_tests_prefetch_state PROPERTIES LABELS gpu
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1;ICEDEM_GPU_FORCE_PREFETCH=4"
                        SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
   # 1 rank and 2 ranks on one GPU write the same history, bit for bit.
   add_test(NAME gpu_history_ranks

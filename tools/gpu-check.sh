@@ -19,7 +19,7 @@
 # under GPU_CHECK_BUDGET seconds (default 500). $OUT gets at most 8 files:
 # gpu-check.log (everything), summary.txt (the table printed last),
 # machine.txt, ncu.txt, bohai_crush.h5, sanitizer.txt (only when a gpu test
-# fails), sass.txt (the force kernel's SASS, lb4, lb4r, lb4rp1, lb4rp2).
+# fails), sass.txt (the force kernel's SASS, lb4, lb4r, lb4rp1, lb4rp2, lb4rp4).
 #
 # Dry run on a machine without a GPU (tests the script): GPU_CHECK_DRYRUN=1
 # uses the CPU backend for icedem and the emulated gpu tests.
@@ -162,6 +162,8 @@ knob_tests split "split force kernels" ICEDEM_GPU_FORCE_SPLIT=1
 knob_tests readonly "read-only loads" ICEDEM_GPU_FORCE_READONLY=1
 knob_tests prefetch1 "read-only loads, next bond prefetched into L1" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=1
 knob_tests prefetch2 "read-only loads, next bond prefetched into L2" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=2
+knob_tests prefetch3 "read-only loads, next bond's state prefetched into L1" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=3
+knob_tests prefetch4 "read-only loads, next bond's state prefetched into L2" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=4
 
 fi
 
@@ -207,15 +209,16 @@ section "benchmarks on the GPU (double precision): force-kernel launch shapes"
 # 6s: the same split in a bond and a contact kernel; 0: no bounds, BLOCK
 # threads, at most BLOCKS_PER_SM blocks per SM (0 = no cap), CARVEOUT
 # percent (-1 = the driver's); a final r (4r, 0r): the read-only loads
-# (ICEDEM_GPU_FORCE_READONLY=1), rp1 or rp2 (4rp1): with the next bond
-# prefetched into L1 or L2 (ICEDEM_GPU_FORCE_PREFETCH).
-shapes="${GPU_CHECK_SHAPES:-lb4:4 lb5:5 lb4s:4s lb5s:5s lb6s:6s b128:0:128:0:-1 lb4r:4r b128r:0r:128:0:-1 lb4rp1:4rp1 lb4rp2:4rp2 b128rp2:0rp2:128:0:-1}"
+# (ICEDEM_GPU_FORCE_READONLY=1), rp1 to rp4 (4rp1): with the next bond
+# prefetched, partner and state into L1 or L2 (1, 2) or its state alone (3,
+# 4) (ICEDEM_GPU_FORCE_PREFETCH).
+shapes="${GPU_CHECK_SHAPES:-lb4:4 lb5:5 lb4s:4s lb5s:5s lb6s:6s b128:0:128:0:-1 lb4r:4r b128r:0r:128:0:-1 lb4rp1:4rp1 lb4rp2:4rp2 b128rp2:0rp2:128:0:-1 lb4rp3:4rp3 lb4rp4:4rp4 b128rp4:0rp4:128:0:-1}"
 [ "$dry" = 1 ] && shapes="lb4:4 b128:0:128:0:-1"
 best_ps=0; best_name=""
 for sh in $shapes; do
   IFS=: read -r nm lb bl gs co <<< "$sh"
   pf=0
-  case "$lb" in *rp1) pf=1; lb=${lb%p1} ;; *rp2) pf=2; lb=${lb%p2} ;; esac
+  case "$lb" in *rp[1-4]) pf=${lb: -1}; lb=${lb%p?} ;; esac
   ro=0; [ "${lb%r}" != "$lb" ] && { ro=1; lb=${lb%r}; }
   shape_env=(ICEDEM_GPU_FORCE_BOUNDS="${lb%s}" ICEDEM_GPU_FORCE_READONLY=$ro ICEDEM_GPU_FORCE_PREFETCH=$pf)
   # Explicit 0/1: bench() puts the best shape so far before these.
@@ -431,7 +434,7 @@ fi
 fi
 
 if want sass; then
-section "SASS of the force kernel: lb4 against lb4r, lb4rp1, lb4rp2 (exact arithmetic)"
+section "SASS of the force kernel: lb4 against lb4r, lb4rp1, lb4rp2, lb4rp4 (exact arithmetic)"
 # What the read-only loads change in the schedule (docs/benchmarks.md, "The
 # read-only loads"): cuobjdump, which the lent machine has, on the bundle's
 # icedem; the two kernels' listings into sass.txt, their load and store
@@ -442,7 +445,7 @@ if [ "$dry" = 1 ] || [ -z "$cuobjdump_bin" ]; then
 else
   limit 60 "$cuobjdump_bin" -sass "$(command -v icedem)" > "$work/sass_all.txt" 2>&1
   : > "$OUT/sass.txt"
-  for kind in PlainLoads ReadOnlyLoads PrefetchLoadsILi1E PrefetchLoadsILi2E; do
+  for kind in PlainLoads ReadOnlyLoads PrefetchLoadsILi1E PrefetchLoadsILi2E PrefetchLoadsILi4E; do
     # the unsplit lb4 kernel over every owned particle (no OverList), exact arithmetic
     awk -v k="$kind" '/Function :/ { on = ($0 ~ /forEachKernelBoundedILi128ELi4E/ && $0 ~ /physics_exact/ && $0 ~ k && $0 ~ /ComputeForcesT/ && $0 !~ /OverList/) } on' \
       "$work/sass_all.txt" > "$work/sass_$kind.txt"

@@ -29,7 +29,7 @@ struct PlainLoads {
   /// BondForceSumT: no read-ahead, no prefetch. (Enumerators, not static
   /// constexpr members: the AVX2 sweep is built with -fno-weak, under which
   /// GCC refuses inline variables; src/cpu/fused_sweep_avx2.cpp.)
-  enum : bool { kReadAhead = false, kPrefetch = false };
+  enum : bool { kReadAhead = false, kPrefetch = false, kPrefetchState = false };
   template <class T>
   ICEDEM_HD ICEDEM_INLINE static T at(const T* a, int i) {
     return a[i];
@@ -282,7 +282,9 @@ struct BondForceSumT {
     // (safe: a bond writes only its own slot's status; the same values).
     // With Loads::kPrefetch they are loaded two slots ahead, and the next
     // bond's partner data and state are prefetched (no registers held,
-    // nothing read into the sums) while this one is evaluated.
+    // nothing read into the sums) while this one is evaluated; with
+    // Loads::kPrefetchState the next bond's state alone (its addresses need
+    // no load, so no slot is read further ahead).
     [[maybe_unused]] int status_next = 0, local_next = 0, status_after = 0, local_after = 0;
     if constexpr (Loads::kReadAhead) {
       status_next = p.bond_status[bondSlot(p, i, 0)];
@@ -315,6 +317,7 @@ struct BondForceSumT {
         if (k + 1 < kMaxBonds) {
           status_next = p.bond_status[bondSlot(p, i, k + 1)];
           local_next = Loads::at(p.bond_local, bondSlot(p, i, k + 1));
+          if constexpr (Loads::kPrefetchState) Loads::prefetchState(p, bondSlot(p, i, k + 1));
         }
         if (status != kBondIntact) continue;
       } else {
