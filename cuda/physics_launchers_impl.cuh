@@ -62,10 +62,6 @@ void computeForcesLaunch(const ParticleView& v, const StepParams& s, const Launc
     plainOver(v, ComputeForcesT<PrefetchLoads<3>>{v, s}, shape, list, n, st);
   else if (readonly && prefetch == 4)
     plainOver(v, ComputeForcesT<PrefetchLoads<4>>{v, s}, shape, list, n, st);
-  else if (readonly && prefetch == 5)
-    plainOver(v, ComputeForcesT<PrefetchLoads<5>>{v, s}, shape, list, n, st);
-  else if (readonly && prefetch == 6)
-    plainOver(v, ComputeForcesT<PrefetchLoads<6>>{v, s}, shape, list, n, st);
   else if (readonly)
     plainOver(v, ComputeForcesT<ReadOnlyLoads>{v, s}, shape, list, n, st);
   else
@@ -101,14 +97,6 @@ void forcesBounded(const ParticleView& v, const StepParams& s, bool split, bool 
   }
   if (readonly && prefetch == 4) {
     boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<4>>{v, s}, list, n, st);
-    return;
-  }
-  if (readonly && prefetch == 5) {
-    boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<5>>{v, s}, list, n, st);
-    return;
-  }
-  if (readonly && prefetch == 6) {
-    boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<6>>{v, s}, list, n, st);
     return;
   }
   if (readonly) {

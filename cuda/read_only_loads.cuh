@@ -36,18 +36,13 @@ namespace gpu {
 struct ReadOnlyLoads {
   /// BondForceSumT reads the next bond slot's status and partner ahead
   /// (kernels/forces.hpp): the same values, loaded a bond earlier.
-  enum : bool {  // as PlainLoads's
-    kReadAhead = true,
-    kPrefetch = false,
-    kPrefetchState = false,
-    kPrefetchContacts = false
-  };
+  enum : bool { kReadAhead = true, kPrefetch = false, kPrefetchState = false };  // as PlainLoads's
   template <class T>
   ICEDEM_HD ICEDEM_INLINE static T at(const T* a, int i) {
 #if defined(__CUDA_ARCH__)
     return __ldg(a + i);
 #else
-    return a[i];       // the host build of the launchers (the emulated GPU): plain
+    return a[i];  // the host build of the launchers (the emulated GPU): plain
 #endif
   }
 };
@@ -56,13 +51,8 @@ struct ReadOnlyLoads {
 /// state (Kind 1 into L1, 2 into L2) or its state alone (3 into L1, 4 into L2).
 template <int Kind>
 struct PrefetchLoads : ReadOnlyLoads {
-  static_assert(Kind >= 1 && Kind <= 6, "prefetch kinds 1 to 6");
-  enum : bool {
-    kReadAhead = true,
-    kPrefetch = Kind <= 2,
-    kPrefetchState = Kind >= 3,
-    kPrefetchContacts = Kind >= 5
-  };
+  static_assert(Kind >= 1 && Kind <= 4, "prefetch kinds 1 to 4");
+  enum : bool { kReadAhead = true, kPrefetch = Kind <= 2, kPrefetchState = Kind >= 3 };
   ICEDEM_HD ICEDEM_INLINE static void line(const void* a) {
 #if defined(__CUDA_ARCH__)
     if constexpr (Kind % 2 == 1)
@@ -70,7 +60,7 @@ struct PrefetchLoads : ReadOnlyLoads {
     else
       asm volatile("prefetch.L2 [%0];" ::"l"(a));
 #else
-    (void)a;           // the emulated GPU: nothing to prefetch
+    (void)a;      // the emulated GPU: nothing to prefetch
 #endif
   }
   /// What bond slot `slot` (partner local index j) will read first.
@@ -80,20 +70,6 @@ struct PrefetchLoads : ReadOnlyLoads {
         p.wx + j,      p.wy + j,    p.wz + j,      p.gid + j,     p.us_x + slot, p.us_y + slot,
         p.us_z + slot, p.tn + slot, p.ts_x + slot, p.ts_y + slot, p.ts_z + slot, p.d0 + slot};
     for (const void* a : lines) line(a);
-  }
-  /// What the contact half of particle i reads first of its own: the 16
-  /// contact slots' partners (findContactSlot) and the first 16 entries of
-  /// its neighbour list, into L2 whatever the kind (they are needed a whole
-  /// bond loop later, when L1 has turned over).
-  ICEDEM_HD ICEDEM_INLINE static void prefetchContacts(const ParticleView& p, int i) {
-#if defined(__CUDA_ARCH__)
-    for (int m = 0; m < kMaxContacts; ++m) {
-      asm volatile("prefetch.L2 [%0];" ::"l"(p.contact_partner + contactSlot(p, i, m)));
-      asm volatile("prefetch.L2 [%0];" ::"l"(p.nbr + neighborSlot(p, i, m)));
-    }
-#else
-    (void)p, (void)i;  // the emulated GPU: nothing to prefetch
-#endif
   }
   /// What bond slot `slot` will read first of its state.
   ICEDEM_HD ICEDEM_INLINE static void prefetchState(const ParticleView& p, int slot) {

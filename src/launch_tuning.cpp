@@ -63,9 +63,9 @@ bool validBlock(int b) { return b >= 32 && b <= 1024 && b % 32 == 0; }
 
 bool parseShapeName(const std::string& whole, ForceShape& out) {
   ForceShape s;
-  // a final "p1" to "p6" after the "r": the prefetch kind ("lb4p1" is no name)
+  // a final "p1" to "p4" after the "r": the prefetch kind ("lb4p1" is no name)
   std::string name = whole;
-  if (name.size() > 2 && name[name.size() - 2] == 'p' && name.back() >= '1' && name.back() <= '6') {
+  if (name.size() > 2 && name[name.size() - 2] == 'p' && name.back() >= '1' && name.back() <= '4') {
     s.prefetch = name.back() - '0';
     name.resize(name.size() - 2);
     if (name.empty() || name.back() != 'r') return false;
@@ -123,10 +123,9 @@ std::vector<ForceShape> candidates() {
   // runs 9 and 10); at ~100k elements b128 won (runs 6-8, before b128r existed).
   // lb4rp1, lb4rp2, b128rp2: the same with the next bond prefetched (run 11:
   // b128rp2 1.072x b128r, lb4rp* as lb4r); lb4rp3, lb4rp4, b128rp4: its
-  // state alone, with lb4r's registers (run 12: lb4rp3 1.053x lb4r, the H200's
-  // best); lb4rp5, lb4rp6: that and the contact half's own lines.
+  // state alone, with lb4r's registers.
   for (const char* n : {"lb4", "lb5", "lb4s", "lb5s", "lb6s", "b128", "lb4r", "b128r", "lb4rp1",
-                        "lb4rp2", "b128rp2", "lb4rp3", "lb4rp4", "b128rp4", "lb4rp5", "lb4rp6"}) {
+                        "lb4rp2", "b128rp2", "lb4rp3", "lb4rp4", "b128rp4"}) {
     ForceShape s;
     parseShapeName(n, s);
     c.push_back(s);
@@ -198,11 +197,11 @@ Knobs readKnobs(const Environment& env) {
                       "or ICEDEM_GPU_FORCE_READONLY");
   if (const char* pf = envValue(env, "ICEDEM_GPU_FORCE_PREFETCH")) {
     const std::string v = pf;
-    if (v.size() != 1 || v[0] < '0' || v[0] > '6')
+    if (v.size() != 1 || v[0] < '0' || v[0] > '4')
       throw ConfigError("ICEDEM_GPU_FORCE_PREFETCH", "\"" + v + "\"",
                         "must be 0 (none), 1 or 2 (the next bond's partner and state into L1 or "
-                        "L2), 3 or 4 (its state alone into L1 or L2), 5 or 6 (3 or 4 and the "
-                        "contact half's own lines into L2); unset it for the default (0)");
+                        "L2), 3 or 4 (its state alone into L1 or L2); unset it for the default "
+                        "(0)");
     s.prefetch = v[0] - '0';
     if (s.prefetch > 0 && !s.readonly)
       throw ConfigError("ICEDEM_GPU_FORCE_PREFETCH", "\"" + v + "\"",

@@ -211,9 +211,8 @@ if(ICEDEM_CUDA)
                        ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1"
                        SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
   # ... and with the next bond's lines prefetched: partner and state into
-  # L1 (kind 1), its state alone into L2 (kind 4), and with the contact
-  # lines (kind 6); kinds 2, 3, 5 differ from them in the PTX instruction
-  # only (tools/gpu-check.sh tests all but 5).
+  # L1 (kind 1), its state alone into L2 (kind 4); kinds 2 and 3 differ from
+  # them in the PTX instruction only (tools/gpu-check.sh tests all four).
   add_test(NAME gpu_tests_prefetch COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
   set_tests_properties(gpu_tests_prefetch PROPERTIES LABELS gpu
                        ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1;ICEDEM_GPU_FORCE_PREFETCH=1"
@@ -221,10 +220,6 @@ if(ICEDEM_CUDA)
   add_test(NAME gpu_tests_prefetch_state COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
   set_tests_properties(gpu_tests_prefetch_state PROPERTIES LABELS gpu
                        ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1;ICEDEM_GPU_FORCE_PREFETCH=4"
-                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
-  add_test(NAME gpu_tests_prefetch_contacts COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
-  set_tests_properties(gpu_tests_prefetch_contacts PROPERTIES LABELS gpu
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1;ICEDEM_GPU_FORCE_PREFETCH=6"
                        SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
   # 1 rank and 2 ranks on one GPU write the same history, bit for bit.
   add_test(NAME gpu_history_ranks

@@ -164,7 +164,6 @@ knob_tests prefetch1 "read-only loads, next bond prefetched into L1" ICEDEM_GPU_
 knob_tests prefetch2 "read-only loads, next bond prefetched into L2" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=2
 knob_tests prefetch3 "read-only loads, next bond's state prefetched into L1" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=3
 knob_tests prefetch4 "read-only loads, next bond's state prefetched into L2" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=4
-knob_tests prefetch6 "read-only loads, next bond's state into L2, contact lines at the start" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=6
 
 fi
 
@@ -212,14 +211,14 @@ section "benchmarks on the GPU (double precision): force-kernel launch shapes"
 # percent (-1 = the driver's); a final r (4r, 0r): the read-only loads
 # (ICEDEM_GPU_FORCE_READONLY=1), rp1 to rp4 (4rp1): with the next bond
 # prefetched, partner and state into L1 or L2 (1, 2) or its state alone (3,
-# 4), and the contact half's own lines too (5, 6) (ICEDEM_GPU_FORCE_PREFETCH).
-shapes="${GPU_CHECK_SHAPES:-lb4:4 lb5:5 lb4s:4s lb5s:5s lb6s:6s b128:0:128:0:-1 lb4r:4r b128r:0r:128:0:-1 lb4rp1:4rp1 lb4rp2:4rp2 b128rp2:0rp2:128:0:-1 lb4rp3:4rp3 lb4rp4:4rp4 b128rp4:0rp4:128:0:-1 lb4rp5:4rp5 lb4rp6:4rp6}"
+# 4) (ICEDEM_GPU_FORCE_PREFETCH).
+shapes="${GPU_CHECK_SHAPES:-lb4:4 lb5:5 lb4s:4s lb5s:5s lb6s:6s b128:0:128:0:-1 lb4r:4r b128r:0r:128:0:-1 lb4rp1:4rp1 lb4rp2:4rp2 b128rp2:0rp2:128:0:-1 lb4rp3:4rp3 lb4rp4:4rp4 b128rp4:0rp4:128:0:-1}"
 [ "$dry" = 1 ] && shapes="lb4:4 b128:0:128:0:-1"
 best_ps=0; best_name=""
 for sh in $shapes; do
   IFS=: read -r nm lb bl gs co <<< "$sh"
   pf=0
-  case "$lb" in *rp[1-6]) pf=${lb: -1}; lb=${lb%p?} ;; esac
+  case "$lb" in *rp[1-4]) pf=${lb: -1}; lb=${lb%p?} ;; esac
   ro=0; [ "${lb%r}" != "$lb" ] && { ro=1; lb=${lb%r}; }
   shape_env=(ICEDEM_GPU_FORCE_BOUNDS="${lb%s}" ICEDEM_GPU_FORCE_READONLY=$ro ICEDEM_GPU_FORCE_PREFETCH=$pf)
   # Explicit 0/1: bench() puts the best shape so far before these.

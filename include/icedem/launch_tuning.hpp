@@ -30,11 +30,11 @@ struct ForceShape {
   int blocks_per_sm = 0;  ///< bounds 0: grid of at most this many blocks per SM (0: no cap)
   int carveout = -1;      ///< bounds 0: shared-memory carveout [%] (-1: the driver's)
   bool readonly = false;  ///< not with split: read-only arrays through ld.global.nc
-  int prefetch = 0;       ///< with readonly, 1-6: the next bond's lines (PrefetchLoads)
+  int prefetch = 0;       ///< with readonly, 1-4: the next bond's lines (PrefetchLoads)
 
   /// "lb4", "lb5s" (split), "b128" (no bounds, driver carveout, no grid cap),
   /// "b128g2c50" (2 blocks per SM, carveout 50 %), a final "r" for readonly
-  /// ("lb4r", "b128r"), then "p1" to "p6" for prefetch ("lb4rp1", "b128rp2"):
+  /// ("lb4r", "b128r"), then "p1" to "p4" for prefetch ("lb4rp1", "b128rp2"):
   /// the names of tools/gpu-check.sh's sweep.
   std::string name() const;
   bool operator==(const ForceShape& o) const;

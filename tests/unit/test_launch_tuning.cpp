@@ -110,11 +110,11 @@ TEST(LaunchTuning, ShapeNamesRoundTripAndBadNamesAreRejected) {
   EXPECT_EQ(lb4rp4.prefetch, 4);
   EXPECT_NE(lb4rp4, lb4rp2);
   // "lb4sr": no split variant of the read-only loads; "r" alone is no shape;
-  // a prefetch only after the "r" ("lb4p1"), of kind 1 to 6
+  // a prefetch only after the "r" ("lb4p1"), of kind 1 to 4
   for (const char* bad :
        {"",       "lb",     "lb7",     "lb4x",      "lb44",       "b",     "b100",
         "b2048",  "b128g2", "b128g2c", "b128g99c0", "b128g0c101", "x128",  "lb4 ",
-        "lb4sr",  "r",      "lbr",     "lb4rr",     "b128rr",     "lb4p1", "lb4rp7",
+        "lb4sr",  "r",      "lbr",     "lb4rr",     "b128rr",     "lb4p1", "lb4rp5",
         "lb4rp0", "lb4rp",  "lb4srp1", "rp1",       "lb4rp1p1",   "b128p2"}) {
     ForceShape s;
     EXPECT_FALSE(parseShapeName(bad, s)) << "\"" << bad << "\" parsed as " << s.name();
@@ -189,8 +189,8 @@ TEST(LaunchTuning, BadKnobsNameTheVariableTheValueAndTheChoices) {
       {{{"ICEDEM_GPU_FORCE_READONLY", "2"}}, {"ICEDEM_GPU_FORCE_READONLY", "\"2\"", "0 or 1"}},
       {{{"ICEDEM_GPU_FORCE_SPLIT", "1"}, {"ICEDEM_GPU_FORCE_READONLY", "1"}},
        {"ICEDEM_GPU_FORCE_READONLY", "no split variant", "unset ICEDEM_GPU_FORCE_SPLIT"}},
-      {{{"ICEDEM_GPU_FORCE_READONLY", "1"}, {"ICEDEM_GPU_FORCE_PREFETCH", "7"}},
-       {"ICEDEM_GPU_FORCE_PREFETCH", "\"7\"", "5 or 6 (3 or 4 and the contact half"}},
+      {{{"ICEDEM_GPU_FORCE_READONLY", "1"}, {"ICEDEM_GPU_FORCE_PREFETCH", "5"}},
+       {"ICEDEM_GPU_FORCE_PREFETCH", "\"5\"", "3 or 4 (its state alone"}},
       {{{"ICEDEM_GPU_FORCE_PREFETCH", "1"}},
        {"ICEDEM_GPU_FORCE_PREFETCH", "\"1\"", "ICEDEM_GPU_FORCE_READONLY=1"}},
       {{{"ICEDEM_GPU_FORCE_BLOCK", "256"}}, {"ICEDEM_GPU_FORCE_BLOCK", "\"256\"", "BOUNDS=0"}},
@@ -323,10 +323,10 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
   const std::string cache = (dir / "gpu_tuning.json").string();
   const CacheKey key = someKey();
   int calls = 0;
-  // lb4 lb5 lb4s lb5s lb6s b128 lb4r b128r lb4rp1 lb4rp2 b128rp2 lb4rp3 lb4rp4 b128rp4
-  // lb4rp5 lb4rp6: lb6s fastest
-  std::vector<double> base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50,
-                              1.31, 1.30, 1.49, 1.32, 1.30,  1.48, 1.29, 1.30};
+  // lb4 lb5 lb4s lb5s lb6s b128 lb4r b128r lb4rp1 lb4rp2 b128rp2 lb4rp3 lb4rp4 b128rp4:
+  // lb6s fastest
+  std::vector<double> base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33,
+                              1.50, 1.31, 1.30, 1.49, 1.32,  1.30, 1.48};
   const Measure measure = [&](const std::vector<ForceShape>& shapes) {
     ++calls;
     EXPECT_EQ(shapes.size(), base.size());
@@ -366,7 +366,7 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
 
   // 3. A second run: the cache's choice, nothing measured, even where the
   // times would now say otherwise.
-  base = {1.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0};
+  base = {1.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0};
   d = decide(on, key, measure, zeroClock);
   EXPECT_EQ(d.source, Source::Cache);
   EXPECT_EQ(d.shape.name(), "lb6s");
@@ -403,8 +403,7 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
 
   // No cache at all: measured every time.
   const Knobs none = readKnobs(fakeEnv({{"ICEDEM_GPU_TUNE_CACHE", "none"}}));
-  base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50,
-          1.31, 1.30, 1.49, 1.32, 1.30,  1.48, 1.29, 1.30};
+  base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50, 1.31, 1.30, 1.49, 1.32, 1.30, 1.48};
   decide(none, key, measure, zeroClock);
   d = decide(none, key, measure, zeroClock);
   EXPECT_EQ(d.source, Source::Measured);

@@ -29,12 +29,7 @@ struct PlainLoads {
   /// BondForceSumT: no read-ahead, no prefetch. (Enumerators, not static
   /// constexpr members: the AVX2 sweep is built with -fno-weak, under which
   /// GCC refuses inline variables; src/cpu/fused_sweep_avx2.cpp.)
-  enum : bool {
-    kReadAhead = false,
-    kPrefetch = false,
-    kPrefetchState = false,
-    kPrefetchContacts = false
-  };
+  enum : bool { kReadAhead = false, kPrefetch = false, kPrefetchState = false };
   template <class T>
   ICEDEM_HD ICEDEM_INLINE static T at(const T* a, int i) {
     return a[i];
@@ -439,10 +434,6 @@ struct ComputeForcesT {
   StepParams s;
 
   ICEDEM_HD void operator()(int i) const {
-    // With Loads::kPrefetchContacts the lines the contact half reads first
-    // of this particle's own (its contact slots' partners, its neighbour
-    // list) are asked for now, a bond loop before they are needed.
-    if constexpr (Loads::kPrefetchContacts) Loads::prefetchContacts(p, i);
     BondForceSumT<Loads>{p, s}(i);
     ContactForceSumT<Loads>{p, s}(i);
   }
