@@ -121,11 +121,14 @@ std::vector<ForceShape> candidates() {
   // lb4r, b128r: the two fastest of the H100 and H200 (lb4, b128) with the
   // read-only loads; lb4r is the Bohai case's best on both (docs/benchmarks.md
   // runs 9 and 10); at ~100k elements b128 won (runs 6-8, before b128r existed).
-  // lb4rp1, lb4rp2, b128rp2: the same with the next bond prefetched (run 11:
-  // b128rp2 1.072x b128r, lb4rp* as lb4r); lb4rp3, lb4rp4, b128rp4: its
-  // state alone, with lb4r's registers.
-  for (const char* n : {"lb4", "lb5", "lb4s", "lb5s", "lb6s", "b128", "lb4r", "b128r", "lb4rp1",
-                        "lb4rp2", "b128rp2", "lb4rp3", "lb4rp4", "b128rp4"}) {
+  // lb4rp3, lb4rp4, b128rp4: the same with the next bond's state prefetched
+  // into L1 or L2, with lb4r's registers (runs 12 and 13 on an H200: lb4rp3
+  // and lb4rp4 1.05x lb4r, the fastest; b128rp4 1.07x b128r). The partner
+  // prefetch (lb4rp1, lb4rp2, b128rp2) ran behind them in three sittings and
+  // is not timed (ICEDEM_GPU_FORCE_PREFETCH and tools/gpu-check.sh still
+  // run it).
+  for (const char* n : {"lb4", "lb5", "lb4s", "lb5s", "lb6s", "b128", "lb4r", "b128r", "lb4rp3",
+                        "lb4rp4", "b128rp4"}) {
     ForceShape s;
     parseShapeName(n, s);
     c.push_back(s);

@@ -323,10 +323,8 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
   const std::string cache = (dir / "gpu_tuning.json").string();
   const CacheKey key = someKey();
   int calls = 0;
-  // lb4 lb5 lb4s lb5s lb6s b128 lb4r b128r lb4rp1 lb4rp2 b128rp2 lb4rp3 lb4rp4 b128rp4:
-  // lb6s fastest
-  std::vector<double> base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33,
-                              1.50, 1.31, 1.30, 1.49, 1.32,  1.30, 1.48};
+  // lb4 lb5 lb4s lb5s lb6s b128 lb4r b128r lb4rp3 lb4rp4 b128rp4: lb6s fastest
+  std::vector<double> base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50, 1.32, 1.30, 1.48};
   const Measure measure = [&](const std::vector<ForceShape>& shapes) {
     ++calls;
     EXPECT_EQ(shapes.size(), base.size());
@@ -366,7 +364,7 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
 
   // 3. A second run: the cache's choice, nothing measured, even where the
   // times would now say otherwise.
-  base = {1.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0};
+  base = {1.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0};
   d = decide(on, key, measure, zeroClock);
   EXPECT_EQ(d.source, Source::Cache);
   EXPECT_EQ(d.shape.name(), "lb6s");
@@ -403,7 +401,7 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
 
   // No cache at all: measured every time.
   const Knobs none = readKnobs(fakeEnv({{"ICEDEM_GPU_TUNE_CACHE", "none"}}));
-  base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50, 1.31, 1.30, 1.49, 1.32, 1.30, 1.48};
+  base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50, 1.32, 1.30, 1.48};
   decide(none, key, measure, zeroClock);
   d = decide(none, key, measure, zeroClock);
   EXPECT_EQ(d.source, Source::Measured);
