@@ -79,25 +79,29 @@ void boundedOver(const ParticleView& v, const Body& body, const int32_t* list, i
 // on the stream (the same sums, fewer registers each).
 // readonly (never with split: launch_tuning::readKnobs refuses it): the
 // read-only arrays through ld.global.nc, and with prefetch 1 to 4 the next
-// bond's lines (PrefetchLoads, read_only_loads.cuh).
+// bond's lines (PrefetchLoads, read_only_loads.cuh), built for bounds 4 only
+// (launch_tuning refuses prefetch with 5 or 6: their spills left nothing to
+// gain, and each variant is a kernel more to compile).
 template <int MinBlocks>
 void forcesBounded(const ParticleView& v, const StepParams& s, bool split, bool readonly,
                    int prefetch, const int32_t* list, int n, cudaStream_t st) {
-  if (readonly && prefetch == 1) {
-    boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<1>>{v, s}, list, n, st);
-    return;
-  }
-  if (readonly && prefetch == 2) {
-    boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<2>>{v, s}, list, n, st);
-    return;
-  }
-  if (readonly && prefetch == 3) {
-    boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<3>>{v, s}, list, n, st);
-    return;
-  }
-  if (readonly && prefetch == 4) {
-    boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<4>>{v, s}, list, n, st);
-    return;
+  if constexpr (MinBlocks == 4) {
+    if (readonly && prefetch == 1) {
+      boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<1>>{v, s}, list, n, st);
+      return;
+    }
+    if (readonly && prefetch == 2) {
+      boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<2>>{v, s}, list, n, st);
+      return;
+    }
+    if (readonly && prefetch == 3) {
+      boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<3>>{v, s}, list, n, st);
+      return;
+    }
+    if (readonly && prefetch == 4) {
+      boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<4>>{v, s}, list, n, st);
+      return;
+    }
   }
   if (readonly) {
     boundedOver<MinBlocks>(v, ComputeForcesT<ReadOnlyLoads>{v, s}, list, n, st);

@@ -80,6 +80,7 @@ bool parseShapeName(const std::string& whole, ForceShape& out) {
     if (s.split) b.pop_back();
     if (b != "4" && b != "5" && b != "6") return false;
     s.bounds = b[0] - '0';
+    if (s.prefetch > 0 && s.bounds != 4) return false;  // built for bounds 4 only
     out = s;
     return true;
   }
@@ -206,6 +207,10 @@ Knobs readKnobs(const Environment& env) {
                         "L2), 3 or 4 (its state alone into L1 or L2); unset it for the default "
                         "(0)");
     s.prefetch = v[0] - '0';
+    if (s.prefetch > 0 && s.bounds != 0 && s.bounds != 4)
+      throw ConfigError("ICEDEM_GPU_FORCE_PREFETCH", "\"" + v + "\"",
+                        "the prefetching kernels are built with ICEDEM_GPU_FORCE_BOUNDS 0 or 4 "
+                        "only: set one of those, or unset ICEDEM_GPU_FORCE_PREFETCH");
     if (s.prefetch > 0 && !s.readonly)
       throw ConfigError("ICEDEM_GPU_FORCE_PREFETCH", "\"" + v + "\"",
                         "the prefetch comes with the read-only loads: set "

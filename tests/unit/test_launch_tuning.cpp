@@ -112,10 +112,10 @@ TEST(LaunchTuning, ShapeNamesRoundTripAndBadNamesAreRejected) {
   // "lb4sr": no split variant of the read-only loads; "r" alone is no shape;
   // a prefetch only after the "r" ("lb4p1"), of kind 1 to 4
   for (const char* bad :
-       {"",       "lb",     "lb7",     "lb4x",      "lb44",       "b",     "b100",
-        "b2048",  "b128g2", "b128g2c", "b128g99c0", "b128g0c101", "x128",  "lb4 ",
-        "lb4sr",  "r",      "lbr",     "lb4rr",     "b128rr",     "lb4p1", "lb4rp5",
-        "lb4rp0", "lb4rp",  "lb4srp1", "rp1",       "lb4rp1p1",   "b128p2"}) {
+       {"",       "lb",      "lb7",       "lb4x",       "lb44",   "b",      "b100",   "b2048",
+        "b128g2", "b128g2c", "b128g99c0", "b128g0c101", "x128",   "lb4 ",   "lb4sr",  "r",
+        "lbr",    "lb4rr",   "b128rr",    "lb4p1",      "lb4rp5", "lb4rp0", "lb5rp3", "lb6rp4",
+        "lb4rp",  "lb4srp1", "rp1",       "lb4rp1p1",   "b128p2"}) {
     ForceShape s;
     EXPECT_FALSE(parseShapeName(bad, s)) << "\"" << bad << "\" parsed as " << s.name();
   }
@@ -193,6 +193,10 @@ TEST(LaunchTuning, BadKnobsNameTheVariableTheValueAndTheChoices) {
        {"ICEDEM_GPU_FORCE_PREFETCH", "\"5\"", "3 or 4 (its state alone"}},
       {{{"ICEDEM_GPU_FORCE_PREFETCH", "1"}},
        {"ICEDEM_GPU_FORCE_PREFETCH", "\"1\"", "ICEDEM_GPU_FORCE_READONLY=1"}},
+      {{{"ICEDEM_GPU_FORCE_BOUNDS", "5"},
+        {"ICEDEM_GPU_FORCE_READONLY", "1"},
+        {"ICEDEM_GPU_FORCE_PREFETCH", "3"}},
+       {"ICEDEM_GPU_FORCE_PREFETCH", "\"3\"", "BOUNDS 0 or 4 only"}},
       {{{"ICEDEM_GPU_FORCE_BLOCK", "256"}}, {"ICEDEM_GPU_FORCE_BLOCK", "\"256\"", "BOUNDS=0"}},
       {{{"ICEDEM_GPU_FORCE_BOUNDS", "0"}, {"ICEDEM_GPU_FORCE_BLOCK", "100"}},
        {"ICEDEM_GPU_FORCE_BLOCK", "\"100\"", "multiple of 32"}},
