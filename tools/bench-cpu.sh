@@ -4,7 +4,8 @@
 # --peers: instead, the per-core comparison with Yade and ESyS-Particle
 # (issue 17 item 4): the bonded sheet of inputs/peer_sheet.toml at 5,850 and
 # 54,940 elements on one core, icedem and each peer installed (tools/peers/)
-# in turn, REPS rounds interleaved, the median of each printed.
+# in turn, REPS rounds interleaved, the median of each printed, then icedem
+# over the best peer on each sheet.
 # Usage: tools/bench-cpu.sh [--peers [REPS]] [build/icedem]. Record results
 # with the machine in docs/benchmarks.md.
 set -euo pipefail
@@ -78,4 +79,19 @@ for spec in "${sheets[@]}"; do
     [ -z "${cpus[${code}_$n]:-}" ] || line+=", $(tr ' ' '\n' <<< "${cpus[${code}_$n]}" | grep . | median) per processor second"
     echo "$line"
   done
+done
+# Item 4 of issue 17 asks icedem per core against the best peer: the ratio of
+# the wall-rate medians (the figure ESyS-Particle reports too).
+for spec in "${sheets[@]}"; do
+  read -r n _ <<< "$spec"
+  [ -n "${runs[icedem_$n]:-}" ] || continue
+  mine=$(tr ' ' '\n' <<< "${runs[icedem_$n]}" | grep . | median)
+  best=0 best_code=""
+  for code in yade esys; do
+    [ -n "${runs[${code}_$n]:-}" ] || continue
+    m=$(tr ' ' '\n' <<< "${runs[${code}_$n]}" | grep . | median)
+    if awk -v a="$m" -v b="$best" 'BEGIN{exit !(a > b)}'; then best=$m; best_code=$code; fi
+  done
+  [ -n "$best_code" ] || continue
+  echo "  $n elements: icedem / best peer ($best_code) = $(awk -v a="$mine" -v b="$best" 'BEGIN{printf "%.2f", a / b}')"
 done
