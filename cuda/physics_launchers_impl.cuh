@@ -50,22 +50,36 @@ void plainOver(const ParticleView& v, const Body& body, const LaunchShape& shape
   else
     forEachDevice(n, local(OverList<Body>{list, body}), st, shape);
 }
-// readonly: the read-only arrays through ld.global.nc; prefetch (with
-// readonly) 1 to 4: the next bond's lines (PrefetchLoads, read_only_loads.cuh).
+// Calls launch(body) with the whole force body (ComputeForcesT) over the
+// loads the shape names: plain, read-only (ld.global.nc), or read-only with
+// prefetch kind 1 to 4 (PrefetchLoads, read_only_loads.cuh), the last only
+// where WithPrefetch (each variant is a kernel more to compile).
+template <bool WithPrefetch, class Launch>
+void withForceBody(const ParticleView& v, const StepParams& s, bool readonly, int prefetch,
+                   const Launch& launch) {
+  if constexpr (WithPrefetch) {
+    if (readonly) {
+      switch (prefetch) {
+        case 1:
+          return launch(ComputeForcesT<PrefetchLoads<1>>{v, s});
+        case 2:
+          return launch(ComputeForcesT<PrefetchLoads<2>>{v, s});
+        case 3:
+          return launch(ComputeForcesT<PrefetchLoads<3>>{v, s});
+        case 4:
+          return launch(ComputeForcesT<PrefetchLoads<4>>{v, s});
+        default:
+          break;
+      }
+    }
+  }
+  if (readonly) return launch(ComputeForcesT<ReadOnlyLoads>{v, s});
+  launch(ComputeForces{v, s});
+}
 void computeForcesLaunch(const ParticleView& v, const StepParams& s, const LaunchShape& shape,
                          bool readonly, int prefetch, const int32_t* list, int n, cudaStream_t st) {
-  if (readonly && prefetch == 1)
-    plainOver(v, ComputeForcesT<PrefetchLoads<1>>{v, s}, shape, list, n, st);
-  else if (readonly && prefetch == 2)
-    plainOver(v, ComputeForcesT<PrefetchLoads<2>>{v, s}, shape, list, n, st);
-  else if (readonly && prefetch == 3)
-    plainOver(v, ComputeForcesT<PrefetchLoads<3>>{v, s}, shape, list, n, st);
-  else if (readonly && prefetch == 4)
-    plainOver(v, ComputeForcesT<PrefetchLoads<4>>{v, s}, shape, list, n, st);
-  else if (readonly)
-    plainOver(v, ComputeForcesT<ReadOnlyLoads>{v, s}, shape, list, n, st);
-  else
-    plainOver(v, ComputeForces{v, s}, shape, list, n, st);
+  withForceBody<true>(v, s, readonly, prefetch,
+                      [&](const auto& body) { plainOver(v, body, shape, list, n, st); });
 }
 template <int MinBlocks, class Body>
 void boundedOver(const ParticleView& v, const Body& body, const int32_t* list, int n,
@@ -76,43 +90,22 @@ void boundedOver(const ParticleView& v, const Body& body, const int32_t* list, i
     forEachDeviceBounded<kForceBlock, MinBlocks>(n, local(OverList<Body>{list, body}), st);
 }
 // split: the bond half and the contact half as two kernels, in that order
-// on the stream (the same sums, fewer registers each).
-// readonly (never with split: launch_tuning::readKnobs refuses it): the
-// read-only arrays through ld.global.nc, and with prefetch 1 to 4 the next
-// bond's lines (PrefetchLoads, read_only_loads.cuh), built for bounds 4 only
-// (launch_tuning refuses prefetch with 5 or 6: their spills left nothing to
-// gain, and each variant is a kernel more to compile).
+// on the stream (the same sums, fewer registers each). Otherwise the whole
+// body over its loads (withForceBody); readonly never comes with split
+// (launch_tuning::readKnobs refuses it), and the prefetching bodies are
+// built for bounds 4 only (launch_tuning refuses them with 5 or 6: their
+// spills left nothing to gain).
 template <int MinBlocks>
 void forcesBounded(const ParticleView& v, const StepParams& s, bool split, bool readonly,
                    int prefetch, const int32_t* list, int n, cudaStream_t st) {
-  if constexpr (MinBlocks == 4) {
-    if (readonly && prefetch == 1) {
-      boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<1>>{v, s}, list, n, st);
-      return;
-    }
-    if (readonly && prefetch == 2) {
-      boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<2>>{v, s}, list, n, st);
-      return;
-    }
-    if (readonly && prefetch == 3) {
-      boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<3>>{v, s}, list, n, st);
-      return;
-    }
-    if (readonly && prefetch == 4) {
-      boundedOver<MinBlocks>(v, ComputeForcesT<PrefetchLoads<4>>{v, s}, list, n, st);
-      return;
-    }
-  }
-  if (readonly) {
-    boundedOver<MinBlocks>(v, ComputeForcesT<ReadOnlyLoads>{v, s}, list, n, st);
+  if (split && !readonly) {
+    boundedOver<MinBlocks>(v, BondForceSum{v, s}, list, n, st);
+    boundedOver<MinBlocks>(v, ContactForceSum{v, s}, list, n, st);
     return;
   }
-  if (!split) {
-    boundedOver<MinBlocks>(v, ComputeForces{v, s}, list, n, st);
-    return;
-  }
-  boundedOver<MinBlocks>(v, BondForceSum{v, s}, list, n, st);
-  boundedOver<MinBlocks>(v, ContactForceSum{v, s}, list, n, st);
+  withForceBody<MinBlocks == 4>(v, s, readonly, prefetch, [&](const auto& body) {
+    boundedOver<MinBlocks>(v, body, list, n, st);
+  });
 }
 void computeForcesBoundedLaunch(const ParticleView& v, const StepParams& s, int min_blocks,
                                 bool split, bool readonly, int prefetch, const int32_t* list, int n,

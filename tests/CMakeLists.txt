@@ -200,27 +200,28 @@ if(ICEDEM_CUDA)
                                       --allow-run-as-root --oversubscribe --bind-to none
                                       $<TARGET_FILE:gpu_tests>)
   set_tests_properties(gpu_tests_np2 PROPERTIES LABELS gpu PROCESSORS 2 ENVIRONMENT OMP_NUM_THREADS=1)
-  # The force body as two kernels (ICEDEM_GPU_FORCE_SPLIT): the CPU's bits too.
-  add_test(NAME gpu_tests_split COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
-  set_tests_properties(gpu_tests_split PROPERTIES LABELS gpu
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_SPLIT=1"
-                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
+  # The CPU-against-GPU tests with a force-kernel variant (the GPU knobs of
+  # docs/gpu.md), which must give the CPU's bits too: NAME BINARY LABEL KNOB=VALUE...
+  function(icedem_force_variant_test name binary label)
+    list(JOIN ARGN ";" knobs)
+    add_test(NAME ${name} COMMAND ${binary} --gtest_filter=CpuVsGpu.*)
+    set_tests_properties(${name} PROPERTIES LABELS ${label}
+                         ENVIRONMENT "OMP_NUM_THREADS=1;${knobs}")
+    if(label STREQUAL "gpu")
+      set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
+    endif()
+  endfunction()
+  # The force body as two kernels (ICEDEM_GPU_FORCE_SPLIT).
+  icedem_force_variant_test(gpu_tests_split gpu_tests gpu ICEDEM_GPU_FORCE_SPLIT=1)
   # The read-only loads (ICEDEM_GPU_FORCE_READONLY, cuda/read_only_loads.cuh).
-  add_test(NAME gpu_tests_readonly COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
-  set_tests_properties(gpu_tests_readonly PROPERTIES LABELS gpu
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1"
-                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
+  icedem_force_variant_test(gpu_tests_readonly gpu_tests gpu ICEDEM_GPU_FORCE_READONLY=1)
   # ... and with the next bond's lines prefetched: partner and state into
   # L1 (kind 1), its state alone into L2 (kind 4); kinds 2 and 3 differ from
   # them in the PTX instruction only (tools/gpu-check.sh tests all four).
-  add_test(NAME gpu_tests_prefetch COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
-  set_tests_properties(gpu_tests_prefetch PROPERTIES LABELS gpu
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1;ICEDEM_GPU_FORCE_PREFETCH=1"
-                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
-  add_test(NAME gpu_tests_prefetch_state COMMAND gpu_tests --gtest_filter=CpuVsGpu.*)
-  set_tests_properties(gpu_tests_prefetch_state PROPERTIES LABELS gpu
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1;ICEDEM_GPU_FORCE_PREFETCH=4"
-                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] CpuVsGpu")
+  icedem_force_variant_test(gpu_tests_prefetch gpu_tests gpu ICEDEM_GPU_FORCE_READONLY=1
+                            ICEDEM_GPU_FORCE_PREFETCH=1)
+  icedem_force_variant_test(gpu_tests_prefetch_state gpu_tests gpu ICEDEM_GPU_FORCE_READONLY=1
+                            ICEDEM_GPU_FORCE_PREFETCH=4)
   # 1 rank and 2 ranks on one GPU write the same history, bit for bit.
   add_test(NAME gpu_history_ranks
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gpu/history_ranks.sh $<TARGET_FILE:icedem>
@@ -246,19 +247,15 @@ if(ICEDEM_CUDA)
                                          --allow-run-as-root --oversubscribe --bind-to none
                                          $<TARGET_FILE:gpu_tests_emulated>)
   set_tests_properties(gpu_emulated_np2 PROPERTIES LABELS mpi PROCESSORS 2 ENVIRONMENT OMP_NUM_THREADS=1)
-  add_test(NAME gpu_emulated_split COMMAND gpu_tests_emulated --gtest_filter=CpuVsGpu.*)
-  set_tests_properties(gpu_emulated_split PROPERTIES LABELS unit
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_SPLIT=1")
+  icedem_force_variant_test(gpu_emulated_split gpu_tests_emulated unit ICEDEM_GPU_FORCE_SPLIT=1)
   # The read-only bodies' plumbing (on the host their loads are plain ones).
-  add_test(NAME gpu_emulated_readonly COMMAND gpu_tests_emulated --gtest_filter=CpuVsGpu.*)
-  set_tests_properties(gpu_emulated_readonly PROPERTIES LABELS unit
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1")
+  icedem_force_variant_test(gpu_emulated_readonly gpu_tests_emulated unit
+                            ICEDEM_GPU_FORCE_READONLY=1)
   # The prefetching bond loop (status and partner two slots ahead) on the
   # host, where the prefetch itself is nothing: its order of slots must give
   # the same bits.
-  add_test(NAME gpu_emulated_prefetch COMMAND gpu_tests_emulated --gtest_filter=CpuVsGpu.*)
-  set_tests_properties(gpu_emulated_prefetch PROPERTIES LABELS unit
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_READONLY=1;ICEDEM_GPU_FORCE_PREFETCH=1")
+  icedem_force_variant_test(gpu_emulated_prefetch gpu_tests_emulated unit
+                            ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=1)
   # Device memory bandwidth (copy kernel): the ceiling for docs/benchmarks.md.
   add_executable(gpu_bandwidth gpu/bandwidth.cu)
   target_compile_options(gpu_bandwidth PRIVATE -Xcompiler=-Wall,-Wextra $<$<BOOL:${ICEDEM_WERROR}>:-Werror=all-warnings>)

@@ -44,13 +44,19 @@ struct ForceShape {
 /// The inverse of name(); false (and `out` untouched) on a name that is not one.
 bool parseShapeName(const std::string& name, ForceShape& out);
 
-/// The shape without tuning: lb4, the fastest on the H100 (docs/benchmarks.md, run 4).
+/// The shape without tuning, and the one the ICEDEM_GPU_FORCE_* knobs build
+/// on: lb4, the fastest of run 4 (docs/benchmarks.md). lb4r has since been
+/// faster on an H100 and an H200 (runs 9, 10), lb4rp3 on an H200 (runs
+/// 12, 13): the tuner picks them; the default stays until an H100 has run
+/// lb4rp3 (the knobs' defaults would change with it).
 ForceShape defaultShape();
 /// The candidates the tuner times, the default first: the contenders of the
 /// H100 sweep (docs/benchmarks.md, run 4 and issue 17: lb4 4.10e8 particle-
-/// steps/s, lb5 3.98e8, lb4s 4.06e8, b128 3.66e8) and the split shapes whose
-/// fewer registers may pay on another GPU (lb5s, lb6s). Shapes measured far
-/// behind (lb6, 160/256 threads, grid caps) are left out: start-up stays short.
+/// steps/s, lb5 3.98e8, lb4s 4.06e8, b128 3.66e8), the split shapes whose
+/// fewer registers may pay on another GPU (lb5s, lb6s), and the read-only
+/// and state-prefetching shapes (launch_tuning.cpp says which). Shapes
+/// measured far behind (lb6, 160/256 threads, grid caps, the partner
+/// prefetch) are left out: start-up stays short.
 std::vector<ForceShape> candidates();
 
 /// The ICEDEM_GPU_* environment variables, validated. A bad value throws
