@@ -24,8 +24,11 @@ namespace icedem {
 
 using launch_tuning::ForceShape;
 
-void ParticleSystemGPU::Device::launchForces(const ForceShape& shape, const ParticleView& view,
+void ParticleSystemGPU::Device::launchForces(const ForceShape& shape, const ParticleView& shared,
                                              const StepParams& s, const int32_t* list, int n) {
+  // The bond copies shared or not is the view's (kernels/bond_copies.hpp).
+  ParticleView view = shared;
+  view.bond_parity = shape.once ? bond_parity : -1;
   if (shape.bounds > 0)
     phys->computeForcesBounded(view, s, shape.bounds, shape.split, shape.readonly, shape.prefetch,
                                list, n, stream);
@@ -38,6 +41,8 @@ std::vector<std::vector<double>> ParticleSystemGPU::Device::timeForceShapes(
     const StepParams& s, const std::vector<ForceShape>& shapes) {
   const int n = v.n_owned;
   if (n == 0) return {};
+  // Both bond copies level, so that every candidate times the same work.
+  settleBonds();
   // The scratch view: a copy of every mirrored array (the whole view).
   struct Copy {
     void* dst;

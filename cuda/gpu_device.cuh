@@ -40,6 +40,11 @@ struct ParticleSystemGPU::Device {
   ParticleView v;        ///< device pointers (capacity `cap` particles), current counts
   size_t cap = 0;        ///< particles the mirrors can hold
   bool current = false;  ///< the device holds the authoritative state
+  /// The shared bond copies (kernels/bond_copies.hpp, shapes "...o"): the
+  /// parity of the next step's force evaluation, and whether a step has left
+  /// one copy of a bond behind since the last settleBonds.
+  int bond_parity = 0;
+  bool bonds_split = false;
 
   gpu::DeviceArray<int32_t> local_of_gid, cell_idx, sorted_idx, cell_start, sel_idx;
   gpu::DeviceArray<uint32_t> cell, sorted_cell;
@@ -212,6 +217,12 @@ struct ParticleSystemGPU::Device {
   /// Decides tune.force once, before the first force evaluation (the
   /// precedence of launch_tuning.hpp), and prints the decision.
   void tuneForces(const StepParams& s);
+  /// Brings every bond's two copies level (SettleBondCopies) when a step
+  /// with shared copies left one behind; queued. Called before anything but
+  /// the force kernel reads or moves the bond arrays: the host's copy,
+  /// migration, feed events, the rebuild's partner refresh, the tuner, and
+  /// a force evaluation that does not share the copies.
+  void settleBonds();
 
   const int32_t* ghostIndex(const std::vector<int32_t>& idx) {
     for (GhostIndex& g : ghost_index)

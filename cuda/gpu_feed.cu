@@ -14,6 +14,7 @@ namespace icedem {
 void ParticleSystemGPU::clearMarks(const ClearRule& r, std::vector<int32_t>& marks) {
   ensureDevice();
   Device& d = *m_d;
+  d.settleBonds();
   const int n = d.v.n_owned;
   marks.resize(static_cast<size_t>(n));
   if (n == 0) return;
@@ -29,6 +30,7 @@ void ParticleSystemGPU::clearMarks(const ClearRule& r, std::vector<int32_t>& mar
 void ParticleSystemGPU::applyFeedEdit(const FeedEditLists& e) {
   ensureDevice();
   Device& d = *m_d;
+  d.settleBonds();
   const int64_t* rm = d.toDevice(e.removed, d.feed_pinned[0], d.feed_list[0]);
   const int64_t* ag = d.toDevice(e.add_gid, d.feed_pinned[1], d.feed_list[1]);
   const int64_t* ap = d.toDevice(e.add_partner, d.feed_pinned[2], d.feed_list[2]);

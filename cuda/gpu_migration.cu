@@ -19,6 +19,7 @@ const double* ParticleSystemGPU::ownedX() {
 void ParticleSystemGPU::packParticles(const std::vector<int32_t>& idx, std::vector<double>& out) {
   ensureDevice();
   Device& d = *m_d;
+  d.settleBonds();
   gpu::Timed timed(d.prof, d.stream, gpu::kPackParticles);
   const size_t n = idx.size(), words = n * kParticleRecordWords;
   if (n == 0) {
@@ -35,6 +36,7 @@ void ParticleSystemGPU::replaceOwned(const std::vector<int32_t>& keep,
                                      const std::vector<double>& arrivals) {
   ensureDevice();
   Device& d = *m_d;
+  d.settleBonds();
   gpu::Timed timed(d.prof, d.stream, gpu::kReplaceOwned);
   const int kept = static_cast<int>(keep.size());
   bool identity = kept <= d.v.n_owned;

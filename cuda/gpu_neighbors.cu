@@ -58,6 +58,7 @@ int64_t ParticleSystemGPU::buildNeighbors(const NeighborBuild& nb) {
   const double cutoff = nb.cutoff;
   ensureDevice();
   Device& d = *m_d;
+  d.settleBonds();  // before the partner refresh changes the pair codes
   gpu::Timed timed(d.prof, d.stream, gpu::kNeighbors);
   ParticleView& v = d.v;
   const int nt = v.n_total, no = v.n_owned;

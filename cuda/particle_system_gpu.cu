@@ -15,6 +15,7 @@
 
 #include "gpu_backend.hpp"
 #include "gpu_device.cuh"
+#include "icedem/kernels/bond_copies.hpp"
 #include "icedem/kernels/integrate.hpp"
 #include "icedem/kernels/pile_update.hpp"
 
@@ -138,6 +139,7 @@ void ParticleSystemGPU::syncToDevice() {
   d.v.n_total = nt;
   d.sync();
   d.current = true;
+  d.bonds_split = false;  // the host's bonds have both copies level
   d.last_touching = -1;
   ++d.copies_to_device;
   d.to_device_s = gpu::secondsSince(t0);
@@ -147,6 +149,7 @@ void ParticleSystemGPU::syncToDevice() {
 void ParticleSystemGPU::syncToHost() {
   Device& d = *m_d;
   if (!d.current) return;  // nothing uploaded yet: the host holds the state
+  d.settleBonds();
   gpu::Timed timed(d.prof, d.stream, gpu::kToHost);
   const auto t0 = gpu::Clock::now();
   const int no = d.v.n_owned, nt = d.v.n_total;
@@ -202,6 +205,7 @@ void ParticleSystemGPU::computeForces(const StepParams& s, ForcePart part) {
   // The first evaluation (after the first neighbour build) decides the
   // launch, measuring it unless told otherwise: outside the profile's time.
   if (!d.tune.decided) d.tuneForces(s);
+  if (!d.tune.force.once) d.settleBonds();  // it reads every slot's own copy
   gpu::Timed timed(d.prof, d.stream, gpu::kForces);
   d.last_touching = -1;
   const int32_t* list = nullptr;  // null: every owned particle
@@ -213,6 +217,15 @@ void ParticleSystemGPU::computeForces(const StepParams& s, ForcePart part) {
     list = d.part_list[k].p;
   }
   d.launchForces(d.tune.force, d.v, s, list, n);
+  if (d.tune.force.once) d.bonds_split = true;
+  // A step's Interior and Halo parts share one parity.
+  if (part != ForcePart::Interior) d.bond_parity ^= 1;
+}
+
+void ParticleSystemGPU::Device::settleBonds() {
+  if (!bonds_split) return;
+  forEachDevice(v.n_owned, SettleBondCopies{v, bond_parity ^ 1}, stream);
+  bonds_split = false;
 }
 
 std::vector<int32_t> ParticleSystemGPU::forcePartList(ForcePart part) {

@@ -29,8 +29,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 std::string ForceShape::name() const {
-  const std::string r =
-      std::string(readonly ? "r" : "") + (prefetch > 0 ? "p" + std::to_string(prefetch) : "");
+  const std::string r = std::string(readonly ? "r" : "") +
+                        (prefetch > 0 ? "p" + std::to_string(prefetch) : "") + (once ? "o" : "");
   if (bounds > 0) return "lb" + std::to_string(bounds) + (split ? "s" : "") + r;
   std::string n = "b" + std::to_string(block);
   if (blocks_per_sm != 0 || carveout != -1)
@@ -39,7 +39,8 @@ std::string ForceShape::name() const {
 }
 
 bool ForceShape::operator==(const ForceShape& o) const {
-  if (bounds != o.bounds || readonly != o.readonly || prefetch != o.prefetch) return false;
+  if (bounds != o.bounds || readonly != o.readonly || prefetch != o.prefetch || once != o.once)
+    return false;
   if (bounds > 0) return split == o.split;
   return block == o.block && blocks_per_sm == o.blocks_per_sm && carveout == o.carveout;
 }
@@ -63,8 +64,11 @@ bool validBlock(int b) { return b >= 32 && b <= 1024 && b % 32 == 0; }
 
 bool parseShapeName(const std::string& whole, ForceShape& out) {
   ForceShape s;
-  // a final "p1" to "p4" after the "r": the prefetch kind ("lb4p1" is no name)
+  // a final "o": the bond copies shared (kernels/bond_copies.hpp)
   std::string name = whole;
+  s.once = name.size() > 1 && name.back() == 'o';
+  if (s.once) name.pop_back();
+  // a final "p1" to "p4" after the "r": the prefetch kind ("lb4p1" is no name)
   if (name.size() > 2 && name[name.size() - 2] == 'p' && name.back() >= '1' && name.back() <= '4') {
     s.prefetch = name.back() - '0';
     name.resize(name.size() - 2);
@@ -128,8 +132,10 @@ std::vector<ForceShape> candidates() {
   // prefetch (lb4rp1, lb4rp2, b128rp2) ran behind them in three sittings and
   // is not timed (ICEDEM_GPU_FORCE_PREFETCH and tools/gpu-check.sh still
   // run it).
+  // A final "o": the same with each bond's two copies shared as a double
+  // buffer (half the bond-state stores; not yet measured on a GPU).
   for (const char* n : {"lb4", "lb5", "lb4s", "lb5s", "lb6s", "b128", "lb4r", "b128r", "lb4rp3",
-                        "lb4rp4", "b128rp4"}) {
+                        "lb4rp4", "b128rp4", "lb4o", "lb4ro", "lb4rp3o", "lb4rp4o", "b128rp4o"}) {
     ForceShape s;
     parseShapeName(n, s);
     c.push_back(s);
@@ -169,10 +175,10 @@ Knobs readKnobs(const Environment& env) {
   k.cache_path = cachePath(env);
 
   ForceShape s = defaultShape();
-  const char* const shape_vars[] = {"ICEDEM_GPU_FORCE_BOUNDS",   "ICEDEM_GPU_FORCE_SPLIT",
-                                    "ICEDEM_GPU_FORCE_READONLY", "ICEDEM_GPU_FORCE_PREFETCH",
-                                    "ICEDEM_GPU_FORCE_BLOCK",    "ICEDEM_GPU_FORCE_BLOCKS_PER_SM",
-                                    "ICEDEM_GPU_FORCE_CARVEOUT"};
+  const char* const shape_vars[] = {"ICEDEM_GPU_FORCE_BOUNDS",        "ICEDEM_GPU_FORCE_SPLIT",
+                                    "ICEDEM_GPU_FORCE_READONLY",      "ICEDEM_GPU_FORCE_PREFETCH",
+                                    "ICEDEM_GPU_FORCE_BOND_ONCE",     "ICEDEM_GPU_FORCE_BLOCK",
+                                    "ICEDEM_GPU_FORCE_BLOCKS_PER_SM", "ICEDEM_GPU_FORCE_CARVEOUT"};
   for (const char* v : shape_vars)
     if (envValue(env, v) && !k.shape_knobs) {
       k.shape_knobs = true;
@@ -216,6 +222,9 @@ Knobs readKnobs(const Environment& env) {
                         "the prefetch comes with the read-only loads: set "
                         "ICEDEM_GPU_FORCE_READONLY=1, or unset ICEDEM_GPU_FORCE_PREFETCH");
   }
+  s.once = environmentFlag(env, "ICEDEM_GPU_FORCE_BOND_ONCE", false,
+                           "1: each bond's two state copies shared as a double buffer, the "
+                           "updated state stored by one end (kernels/bond_copies.hpp)");
   // The shape without bounds: meaningless with bounds, so an error there
   // rather than a knob that silently does nothing.
   struct Plain {

@@ -201,10 +201,15 @@ if(ICEDEM_CUDA)
                                       $<TARGET_FILE:gpu_tests>)
   set_tests_properties(gpu_tests_np2 PROPERTIES LABELS gpu PROCESSORS 2 ENVIRONMENT OMP_NUM_THREADS=1)
   # The CPU-against-GPU tests with a force-kernel variant (the GPU knobs of
-  # docs/gpu.md), which must give the CPU's bits too: NAME BINARY LABEL KNOB=VALUE...
+  # docs/gpu.md), which must give the CPU's bits too: NAME BINARY LABEL
+  # [FILTER gtest-filter] KNOB=VALUE... (the filter CpuVsGpu.* by default).
   function(icedem_force_variant_test name binary label)
-    list(JOIN ARGN ";" knobs)
-    add_test(NAME ${name} COMMAND ${binary} --gtest_filter=CpuVsGpu.*)
+    cmake_parse_arguments(V "" "FILTER" "" ${ARGN})
+    if(NOT V_FILTER)
+      set(V_FILTER "CpuVsGpu.*")
+    endif()
+    list(JOIN V_UNPARSED_ARGUMENTS ";" knobs)
+    add_test(NAME ${name} COMMAND ${binary} --gtest_filter=${V_FILTER})
     set_tests_properties(${name} PROPERTIES LABELS ${label}
                          ENVIRONMENT "OMP_NUM_THREADS=1;${knobs}")
     if(label STREQUAL "gpu")
@@ -222,6 +227,12 @@ if(ICEDEM_CUDA)
                             ICEDEM_GPU_FORCE_PREFETCH=1)
   icedem_force_variant_test(gpu_tests_prefetch_state gpu_tests gpu ICEDEM_GPU_FORCE_READONLY=1
                             ICEDEM_GPU_FORCE_PREFETCH=4)
+  # Each bond's two copies shared as a double buffer (kernels/bond_copies.hpp),
+  # through fracture, rebuilds and feed events, on the fastest shape's body.
+  set(ICEDEM_BOND_ONCE_FILTER "CpuVsGpu.*:GpuBackend.Rebuilds*:GpuBackend.Feed*")
+  icedem_force_variant_test(gpu_tests_bond_once gpu_tests gpu FILTER ${ICEDEM_BOND_ONCE_FILTER}
+                            ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=3
+                            ICEDEM_GPU_FORCE_BOND_ONCE=1)
   # 1 rank and 2 ranks on one GPU write the same history, bit for bit.
   add_test(NAME gpu_history_ranks
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gpu/history_ranks.sh $<TARGET_FILE:icedem>
@@ -256,6 +267,17 @@ if(ICEDEM_CUDA)
   # the same bits.
   icedem_force_variant_test(gpu_emulated_prefetch gpu_tests_emulated unit
                             ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=1)
+  # The shared bond copies: settled before every download, migration, feed
+  # event and partner refresh; at 2 ranks bonds split between ranks (96
+  # migrants) keep both copies.
+  icedem_force_variant_test(gpu_emulated_bond_once gpu_tests_emulated unit
+                            FILTER ${ICEDEM_BOND_ONCE_FILTER} ICEDEM_GPU_FORCE_BOND_ONCE=1)
+  add_test(NAME gpu_emulated_bond_once_np2
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --allow-run-as-root --oversubscribe
+                   --bind-to none $<TARGET_FILE:gpu_tests_emulated>
+                   --gtest_filter=${ICEDEM_BOND_ONCE_FILTER})
+  set_tests_properties(gpu_emulated_bond_once_np2 PROPERTIES LABELS mpi PROCESSORS 2
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ICEDEM_GPU_FORCE_BOND_ONCE=1")
   # Device memory bandwidth (copy kernel): the ceiling for docs/benchmarks.md.
   add_executable(gpu_bandwidth gpu/bandwidth.cu)
   target_compile_options(gpu_bandwidth PRIVATE -Xcompiler=-Wall,-Wextra $<$<BOOL:${ICEDEM_WERROR}>:-Werror=all-warnings>)

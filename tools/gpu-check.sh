@@ -154,7 +154,7 @@ knob_tests() {
   local xs=() kv
   for kv in "$@"; do xs+=(-x "${kv%%=*}"); done
   (export "$@"; limit 60 mpirun -np 1 "${xs[@]}" -x ICEDEM_SOURCE_DIR "$gpu_tests" --gtest_color=no \
-    --gtest_filter='CpuVsGpu.*' 2>&1) | tee "$work/tests_$name.txt"
+    --gtest_filter="${knob_filter:-CpuVsGpu.*}" 2>&1) | tee "$work/tests_$name.txt"
   local rc=${PIPESTATUS[0]}
   note "gpu tests np1 ($what): $([ "$rc" = 0 ] && echo PASS || echo "FAIL rc=$rc")"
 }
@@ -164,6 +164,12 @@ knob_tests prefetch1 "read-only loads, next bond prefetched into L1" ICEDEM_GPU_
 knob_tests prefetch2 "read-only loads, next bond prefetched into L2" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=2
 knob_tests prefetch3 "read-only loads, next bond's state prefetched into L1" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=3
 knob_tests prefetch4 "read-only loads, next bond's state prefetched into L2" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=4
+# The shared bond copies (kernels/bond_copies.hpp): through fracture, rebuilds
+# and feed events, on the plain and the state-prefetching body.
+knob_filter='CpuVsGpu.*:GpuBackend.Rebuilds*:GpuBackend.Feed*'
+knob_tests once "bond copies shared" ICEDEM_GPU_FORCE_BOND_ONCE=1
+knob_tests once_prefetch3 "bond copies shared, read-only loads, next bond's state into L1" ICEDEM_GPU_FORCE_READONLY=1 ICEDEM_GPU_FORCE_PREFETCH=3 ICEDEM_GPU_FORCE_BOND_ONCE=1
+unset knob_filter
 
 fi
 
@@ -175,12 +181,28 @@ note "history 1 vs 2 ranks on one GPU ($backend backend): $([ "$rc" = 0 ] && ech
 
 fi
 
+# GPU_CHECK_BASELINE=FILE.gz: another build's icedem binary (gzip), e.g. the
+# last commit's, carried beside the bundle; sweep shapes named base_* run it,
+# so one sitting times the change against what it changes.
+exe_base=""
+if [ -n "${GPU_CHECK_BASELINE:-}" ]; then
+  if gzip -dc "$GPU_CHECK_BASELINE" > "$work/icedem_base" 2>/dev/null; then
+    chmod +x "$work/icedem_base"; exe_base="$work/icedem_base"
+  else
+    echo "cannot unpack GPU_CHECK_BASELINE=$GPU_CHECK_BASELINE (carry it)"
+  fi
+fi
 bench() {  # bench NAME CASE STEPS [VAR=value...]: icedem bench, its figures into the summary
   local name=$1 casef=$2 n=$3; shift 3
+  local exe=icedem
+  case "$name" in
+    *base_*) [ -n "$exe_base" ] || { note "bench $name: no GPU_CHECK_BASELINE binary"; echo 0 > "$work/ps_$name"; return; }
+             exe="$exe_base" ;;
+  esac
   local t; t=$(left); [ "$t" -gt 90 ] && t=90
   [ "$t" -lt 15 ] && { note "bench $name: skipped (budget spent)"; echo 0 > "$work/ps_$name"; return; }
   env ICEDEM_GPU_PROFILE=0 "${best_env[@]}" "$@" \
-    timeout -k 10 "$t" mpirun -np 1 icedem bench "$casef" --backend "$backend" --steps "$n" 2>&1 \
+    timeout -k 10 "$t" mpirun -np 1 "$exe" bench "$casef" --backend "$backend" --steps "$n" 2>&1 \
     | tee "$work/bench_$name.txt"
   local ps c; ps=$(lastnum "particle-steps/s:" < "$work/bench_$name.txt")
   c=$(grep -Eo 'compute [0-9.]+ s' "$work/bench_$name.txt" | tail -n 1 | grep -Eo '[0-9.]+')
@@ -211,22 +233,27 @@ section "benchmarks on the GPU (double precision): force-kernel launch shapes"
 # percent (-1 = the driver's); a final r (4r, 0r): the read-only loads
 # (ICEDEM_GPU_FORCE_READONLY=1), rp1 to rp4 (4rp1): with the next bond
 # prefetched, partner and state into L1 or L2 (1, 2) or its state alone (3,
-# 4) (ICEDEM_GPU_FORCE_PREFETCH).
-shapes="${GPU_CHECK_SHAPES:-lb4:4 lb5:5 lb4s:4s lb5s:5s lb6s:6s b128:0:128:0:-1 lb4r:4r b128r:0r:128:0:-1 lb4rp1:4rp1 lb4rp2:4rp2 b128rp2:0rp2:128:0:-1 lb4rp3:4rp3 lb4rp4:4rp4 b128rp4:0rp4:128:0:-1}"
+# 4) (ICEDEM_GPU_FORCE_PREFETCH); a final o (4o, 4rp3o): each bond's two
+# copies shared (ICEDEM_GPU_FORCE_BOND_ONCE, kernels/bond_copies.hpp).
+shapes="${GPU_CHECK_SHAPES:-lb4:4 lb5:5 lb4s:4s lb5s:5s lb6s:6s b128:0:128:0:-1 lb4r:4r b128r:0r:128:0:-1 lb4rp1:4rp1 lb4rp2:4rp2 b128rp2:0rp2:128:0:-1 lb4rp3:4rp3 lb4rp4:4rp4 b128rp4:0rp4:128:0:-1 lb4o:4o lb4ro:4ro lb4rp3o:4rp3o b128rp4o:0rp4o:128:0:-1}"
 [ "$dry" = 1 ] && shapes="lb4:4 b128:0:128:0:-1"
 best_ps=0; best_name=""
 for sh in $shapes; do
   IFS=: read -r nm lb bl gs co <<< "$sh"
+  once=0
+  case "$lb" in *o) once=1; lb=${lb%o} ;; esac
   pf=0
   case "$lb" in *rp[1-4]) pf=${lb: -1}; lb=${lb%p?} ;; esac
   ro=0; [ "${lb%r}" != "$lb" ] && { ro=1; lb=${lb%r}; }
-  shape_env=(ICEDEM_GPU_FORCE_BOUNDS="${lb%s}" ICEDEM_GPU_FORCE_READONLY=$ro ICEDEM_GPU_FORCE_PREFETCH=$pf)
+  shape_env=(ICEDEM_GPU_FORCE_BOUNDS="${lb%s}" ICEDEM_GPU_FORCE_READONLY=$ro ICEDEM_GPU_FORCE_PREFETCH=$pf
+             ICEDEM_GPU_FORCE_BOND_ONCE=$once)
   # Explicit 0/1: bench() puts the best shape so far before these.
   if [ "${lb%s}" != "$lb" ]; then shape_env+=(ICEDEM_GPU_FORCE_SPLIT=1); else shape_env+=(ICEDEM_GPU_FORCE_SPLIT=0); fi
   [ "$lb" = 0 ] && shape_env+=(ICEDEM_GPU_FORCE_BLOCK="$bl" ICEDEM_GPU_FORCE_BLOCKS_PER_SM="$gs"
                                ICEDEM_GPU_FORCE_CARVEOUT="$co")
   bench "bohai_$nm" inputs/bohai_hybrid.toml "$steps" ICEDEM_GPU_FMAD=0 "${shape_env[@]}"
   p=$(cat "$work/ps_bohai_$nm")
+  [[ $nm == base_* ]] && continue  # the baseline binary: not a choice for the parts that follow
   if awk -v a="$p" -v b="$best_ps" 'BEGIN{exit !(a > b)}'; then
     best_ps=$p; best_name=$nm; best_env=("${shape_env[@]}")
   fi

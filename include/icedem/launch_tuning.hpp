@@ -31,11 +31,13 @@ struct ForceShape {
   int carveout = -1;      ///< bounds 0: shared-memory carveout [%] (-1: the driver's)
   bool readonly = false;  ///< not with split: read-only arrays through ld.global.nc
   int prefetch = 0;       ///< with readonly, 1-4: the next bond's lines (PrefetchLoads)
+  bool once = false;      ///< each bond's two copies shared, stored by one end (bond_copies.hpp)
 
   /// "lb4", "lb5s" (split), "b128" (no bounds, driver carveout, no grid cap),
   /// "b128g2c50" (2 blocks per SM, carveout 50 %), a final "r" for readonly
-  /// ("lb4r", "b128r"), then "p1" to "p4" for prefetch ("lb4rp1", "b128rp2"):
-  /// the names of tools/gpu-check.sh's sweep.
+  /// ("lb4r", "b128r"), then "p1" to "p4" for prefetch ("lb4rp1", "b128rp2"),
+  /// and a final "o" for once ("lb4o", "lb4rp3o"): the names of
+  /// tools/gpu-check.sh's sweep.
   std::string name() const;
   bool operator==(const ForceShape& o) const;
   bool operator!=(const ForceShape& o) const { return !(*this == o); }

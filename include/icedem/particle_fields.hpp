@@ -73,6 +73,10 @@ enum ParticleFlag : int32_t {
 /// Work arrays: derived at a rebuild or written every step, owned rows only;
 /// not migrated, not checkpointed (compaction keeps them in step).
 ///   bond_local     partner's local index per bond slot, -1 when absent
+///   bond_pair      per bond slot, what the GPU's bond loop needs of the pair
+///                  (kernels/bond_copies.hpp): the partner's slot of this bond,
+///                  or kBondPairOwnCopy, and kBondPairLower when this particle
+///                  has the lower gid
 ///   nbr            neighbour local indices (neighborSlot), sorted by gid
 ///   nbr_count      neighbours per owned particle
 ///   pile_fx/fy/mz  this step's force [N] and moment about the axis [N m] on the pile
@@ -86,6 +90,7 @@ enum ParticleFlag : int32_t {
 ///                  most): DisplacementSq subtracts it [m^2]
 #define ICEDEM_WORK_ARRAYS \
   ICEDEM_ARRAY(bond_local, int32_t, -1, kMaxBonds, kRowsOwned) \
+  ICEDEM_ARRAY(bond_pair, int8_t, 15, kMaxBonds, kRowsOwned) \
   ICEDEM_ARRAY(nbr, int32_t, -1, kMaxNeighbors, kRowsOwned) \
   ICEDEM_ARRAY(nbr_count, int32_t, 0, 1, kRowsOwned) \
   ICEDEM_ARRAY(pile_fx, double, 0.0, 1, kRowsOwned) \

@@ -21,6 +21,10 @@ struct ParticleView {
   /// threads of a warp read slot k of 32 consecutive particles in one
   /// coalesced request).
   int slot_stride = 0;
+  /// The parity of this force evaluation when a bond's two copies are shared
+  /// as a double buffer (kernels/bond_copies.hpp; the GPU's force shapes
+  /// with the suffix "o"); -1: each slot is its own bond's copy.
+  int bond_parity = -1;
 
   /// Every array of particle_fields.hpp (its comments say what each holds).
 #define ICEDEM_ARRAY(name, T, empty, slots, rows) T* name = nullptr;

@@ -245,7 +245,7 @@ int64_t ParticleSystem::buildNeighbors(const NeighborBuild& nb) {
   // Global-id map over owned and ghosts.
   std::fill(m_local_of_gid.begin(), m_local_of_gid.end(), -1);
   forEachHost(nt, MapGlobalIds{v, m_local_of_gid.data()});
-  forEachHost(v.n_owned, ResolveBondPartners{v, m_local_of_gid.data()});
+  forEachHost(v.n_owned, ResolveBondPartners{v, m_local_of_gid.data(), false});
 
   // Cell grid over the particles' bounding box, cell edge = cutoff.
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};

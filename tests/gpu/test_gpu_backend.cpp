@@ -493,6 +493,16 @@ TEST(CpuVsGpu, StatisticsAgreeAfterFracture) {
   if (emulated(gpu)) {
     EXPECT_EQ(fg, fc);
     EXPECT_EQ(mean_g, mean_c);
+    // Every array after 440 failures, the broken bonds' final states and
+    // statuses included (with shared bond copies the download settles them:
+    // kernels/bond_copies.hpp).
+    gpu.particles().syncToHost();
+    Rel rel[kGroups];
+    std::string why;
+    const bool ok = compareStates(gpu.particles().host(), cpu.particles().host(), rel, why);
+    EXPECT_TRUE(ok) << why;
+    const std::vector<double> r = combine(rel, ok);
+    for (int q = 0; q < kGroups; ++q) EXPECT_EQ(r[static_cast<size_t>(q)], 0.0) << kGroupNames[q];
   }
   EXPECT_LE(std::llabs(fg - fc), std::max<int64_t>(5, (3 * fc + 99) / 100)) << "failures";
   EXPECT_LE(std::fabs(mean_g - mean_c), 0.01 * std::fabs(mean_c)) << "mean load";

@@ -109,13 +109,25 @@ TEST(LaunchTuning, ShapeNamesRoundTripAndBadNamesAreRejected) {
   ASSERT_TRUE(parseShapeName("lb4rp4", lb4rp4));
   EXPECT_EQ(lb4rp4.prefetch, 4);
   EXPECT_NE(lb4rp4, lb4rp2);
+  // the shared bond copies are a final "o" on any shape: lb4rp3o is not lb4rp3
+  for (const char* n : {"lb4o", "lb4so", "lb4ro", "lb4rp3o", "b128rp4o", "b256g2c50ro"}) {
+    ForceShape o;
+    ASSERT_TRUE(parseShapeName(n, o)) << n;
+    EXPECT_TRUE(o.once) << n;
+    EXPECT_EQ(o.name(), n);
+    ForceShape plain;
+    ASSERT_TRUE(parseShapeName(std::string(n).substr(0, std::string(n).size() - 1), plain));
+    EXPECT_FALSE(plain.once);
+    EXPECT_NE(o, plain) << n;
+  }
   // "lb4sr": no split variant of the read-only loads; "r" alone is no shape;
   // a prefetch only after the "r" ("lb4p1"), of kind 1 to 4
   for (const char* bad :
        {"",       "lb",      "lb7",       "lb4x",       "lb44",   "b",      "b100",   "b2048",
         "b128g2", "b128g2c", "b128g99c0", "b128g0c101", "x128",   "lb4 ",   "lb4sr",  "r",
         "lbr",    "lb4rr",   "b128rr",    "lb4p1",      "lb4rp5", "lb4rp0", "lb5rp3", "lb6rp4",
-        "lb4rp",  "lb4srp1", "rp1",       "lb4rp1p1",   "b128p2"}) {
+        "lb4rp",  "lb4srp1", "rp1",       "lb4rp1p1",   "b128p2", "o",      "lbo",    "lb4oo",
+        "lb4or",  "lb4op3",  "lb4rop3",   "ro"}) {
     ForceShape s;
     EXPECT_FALSE(parseShapeName(bad, s)) << "\"" << bad << "\" parsed as " << s.name();
   }
@@ -163,6 +175,13 @@ TEST(LaunchTuning, KnobsDefaultsAndExplicitShapes) {
   EXPECT_TRUE(prefetch.shape_knobs);
   EXPECT_EQ(prefetch.shape.name(), "lb4rp2");
   EXPECT_EQ(readKnobs(fakeEnv({{"ICEDEM_GPU_FORCE_PREFETCH", "0"}})).shape, defaultShape());
+  const Knobs once = readKnobs(fakeEnv({{"ICEDEM_GPU_FORCE_READONLY", "1"},
+                                        {"ICEDEM_GPU_FORCE_PREFETCH", "3"},
+                                        {"ICEDEM_GPU_FORCE_BOND_ONCE", "1"}}));
+  EXPECT_TRUE(once.shape_knobs);
+  EXPECT_EQ(once.shape.name(), "lb4rp3o");
+  EXPECT_EQ(readKnobs(fakeEnv({{"ICEDEM_GPU_FORCE_BOND_ONCE", "1"}})).shape_knob,
+            "ICEDEM_GPU_FORCE_BOND_ONCE");
   // An explicit value equal to the default is still explicit (tools/gpu-check.sh
   // sets ICEDEM_GPU_FORCE_SPLIT=0 for its unsplit shapes): no tuning.
   const Knobs zero = readKnobs(fakeEnv({{"ICEDEM_GPU_FORCE_SPLIT", "0"}}));
@@ -197,6 +216,8 @@ TEST(LaunchTuning, BadKnobsNameTheVariableTheValueAndTheChoices) {
         {"ICEDEM_GPU_FORCE_READONLY", "1"},
         {"ICEDEM_GPU_FORCE_PREFETCH", "3"}},
        {"ICEDEM_GPU_FORCE_PREFETCH", "\"3\"", "BOUNDS 0 or 4 only"}},
+      {{{"ICEDEM_GPU_FORCE_BOND_ONCE", "yes"}},
+       {"ICEDEM_GPU_FORCE_BOND_ONCE", "\"yes\"", "0 or 1", "double buffer"}},
       {{{"ICEDEM_GPU_FORCE_BLOCK", "256"}}, {"ICEDEM_GPU_FORCE_BLOCK", "\"256\"", "BOUNDS=0"}},
       {{{"ICEDEM_GPU_FORCE_BOUNDS", "0"}, {"ICEDEM_GPU_FORCE_BLOCK", "100"}},
        {"ICEDEM_GPU_FORCE_BLOCK", "\"100\"", "multiple of 32"}},
@@ -327,8 +348,11 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
   const std::string cache = (dir / "gpu_tuning.json").string();
   const CacheKey key = someKey();
   int calls = 0;
-  // lb4 lb5 lb4s lb5s lb6s b128 lb4r b128r lb4rp3 lb4rp4 b128rp4: lb6s fastest
-  std::vector<double> base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50, 1.32, 1.30, 1.48};
+  // lb4 lb5 lb4s lb5s lb6s b128 lb4r b128r lb4rp3 lb4rp4 b128rp4, then lb4o lb4ro
+  // lb4rp3o lb4rp4o b128rp4o: lb6s fastest
+  const std::vector<double> lb6s_fastest = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50,
+                                            1.32, 1.30, 1.48, 1.33, 1.31,  1.29, 1.28, 1.46};
+  std::vector<double> base = lb6s_fastest;
   const Measure measure = [&](const std::vector<ForceShape>& shapes) {
     ++calls;
     EXPECT_EQ(shapes.size(), base.size());
@@ -368,7 +392,8 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
 
   // 3. A second run: the cache's choice, nothing measured, even where the
   // times would now say otherwise.
-  base = {1.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0};
+  base.assign(base.size(), 2.0);
+  base[0] = 1.0;
   d = decide(on, key, measure, zeroClock);
   EXPECT_EQ(d.source, Source::Cache);
   EXPECT_EQ(d.shape.name(), "lb6s");
@@ -405,7 +430,7 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
 
   // No cache at all: measured every time.
   const Knobs none = readKnobs(fakeEnv({{"ICEDEM_GPU_TUNE_CACHE", "none"}}));
-  base = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50, 1.32, 1.30, 1.48};
+  base = lb6s_fastest;
   decide(none, key, measure, zeroClock);
   d = decide(none, key, measure, zeroClock);
   EXPECT_EQ(d.source, Source::Measured);

@@ -12,6 +12,7 @@
 
 #include "icedem/core/hd.hpp"
 #include "icedem/core/vec3.hpp"
+#include "icedem/kernels/bond_copies.hpp"
 #include "icedem/kernels/step_params.hpp"
 #include "icedem/particle_view.hpp"
 #include "icedem/physics/bond_state.hpp"
@@ -75,9 +76,12 @@ ICEDEM_HD ICEDEM_INLINE BondState loadBond(const ParticleView& p, int slot) {
 /// softens, so an elastic bond writes 7 doubles instead of 12. Memory ends
 /// as if all 12 were written: an undamaged record that stays zero is not
 /// written (memory holds those zeros, or values no model reads before
-/// writing them), one that changes is written whole.
+/// writing them), one that changes is written whole. `other_slot`: `was`
+/// came from the partner's copy (kernels/bond_copies.hpp), so this slot is
+/// a step behind and a damaged record is written whole (an undamaged one
+/// is undamaged in both copies: damage never heals).
 ICEDEM_HD ICEDEM_INLINE void storeBond(const ParticleView& p, int slot, const BondState& was,
-                                       const BondState& b) {
+                                       const BondState& b, bool other_slot = false) {
   p.us_x[slot] = b.us.x;
   p.us_y[slot] = b.us.y;
   p.us_z[slot] = b.us.z;
@@ -85,7 +89,13 @@ ICEDEM_HD ICEDEM_INLINE void storeBond(const ParticleView& p, int slot, const Bo
   p.ts_x[slot] = b.ts.x;
   p.ts_y[slot] = b.ts.y;
   p.ts_z[slot] = b.ts.z;
-  if (was.d0 > 0.0) {
+  if (was.d0 > 0.0 && other_slot) {
+    p.damage[slot] = b.damage;
+    p.dmax[slot] = b.dmax;
+    p.d0[slot] = b.d0;
+    p.t0[slot] = b.t0;
+    p.gc[slot] = b.gc;
+  } else if (was.d0 > 0.0) {
     if (b.damage != was.damage) p.damage[slot] = b.damage;
     if (b.dmax != was.dmax) p.dmax[slot] = b.dmax;
     if (b.d0 != was.d0) p.d0[slot] = b.d0;
@@ -156,14 +166,15 @@ ICEDEM_HD ICEDEM_INLINE int bondFailure(const StepParams& s, BondState& st, doub
 }
 
 /// One bond's step in canonical order (a = lower gid) from the state in
-/// `slot`: the state before (`was`, as loadBond gave it) and after (`st`),
-/// the failure (returned, kFailNone when the bond holds) and, when it holds,
-/// its forces `F`. The per-particle sum (BondForceSum) and the CPU's
-/// once-per-pair pass (kernels/pair_forces.hpp) both evaluate a bond through
-/// it. The results go to the caller's variables rather than one returned
-/// struct: ~35 doubles in one aggregate are more than GCC breaks into
-/// registers, so it kept them on the stack, stored field by field and read
-/// back wider (a store-forwarding stall, ~9 % of the CPU's bond pass).
+/// `slot` (the bond's slot of a or of b): the state before (`was`, as
+/// loadBond gave it) and after (`st`), the failure (returned, kFailNone
+/// when the bond holds) and, when it holds, its forces `F`. The
+/// per-particle sum (BondForceSum) and the CPU's once-per-pair pass
+/// (kernels/pair_forces.hpp) both evaluate a bond through it. The results
+/// go to the caller's variables rather than one returned struct: ~35
+/// doubles in one aggregate are more than GCC breaks into registers, so it
+/// kept them on the stack, stored field by field and read back wider (a
+/// store-forwarding stall, ~9 % of the CPU's bond pass).
 // Inlined on the host too: through memory, its ~35 doubles cost more than
 // the call saves.
 #if defined(__CUDACC__)
@@ -271,71 +282,87 @@ struct BondForceSumT {
   StepParams s;
 
   ICEDEM_HD void operator()(int i) const {
-    const int64_t gi = Loads::at(p.gid, i);
     Vec3 f{0.0, 0.0, -s.mass * s.gravity};
     Vec3 t{0.0, 0.0, 0.0};
     int fails = 0, missing = 0;
 
     // 1. Parallel bonds, in slot order (fixed at lattice build, moves with the particle).
-    // With Loads::kReadAhead the next slot's status and partner are loaded
-    // before this bond is evaluated, so their latency overlaps its work
-    // (safe: a bond writes only its own slot's status; the same values).
-    // With Loads::kPrefetch they are loaded two slots ahead, and the next
-    // bond's partner data and state are prefetched (no registers held,
-    // nothing read into the sums) while this one is evaluated; with
-    // Loads::kPrefetchState the next bond's state alone (its addresses need
-    // no load, so no slot is read further ahead).
-    [[maybe_unused]] int status_next = 0, local_next = 0, status_after = 0, local_after = 0;
+    // With Loads::kReadAhead the next slot's status, partner and pair code
+    // are loaded before this bond is evaluated, so their latency overlaps
+    // its work (safe: a bond writes only its own slot's status; the same
+    // values). With Loads::kPrefetch they are loaded two slots ahead, and
+    // the next bond's partner data and state are prefetched (no registers
+    // held, nothing read into the sums) while this one is evaluated; with
+    // Loads::kPrefetchState the next bond's state alone.
+    [[maybe_unused]] int status_next = 0, local_next = 0, pair_next = 0, status_after = 0,
+                         local_after = 0, pair_after = 0;
     if constexpr (Loads::kReadAhead) {
       status_next = p.bond_status[bondSlot(p, i, 0)];
       local_next = Loads::at(p.bond_local, bondSlot(p, i, 0));
+      pair_next = Loads::at(p.bond_pair, bondSlot(p, i, 0));
     }
     if constexpr (Loads::kPrefetch) {
       status_after = p.bond_status[bondSlot(p, i, 1)];
       local_after = Loads::at(p.bond_local, bondSlot(p, i, 1));
+      pair_after = Loads::at(p.bond_pair, bondSlot(p, i, 1));
     }
+    // Where bond slot k + 1 will read its state (for the prefetches).
+    [[maybe_unused]] const auto next_source = [&](int k1, int j1, int pair1) {
+      const int own = bondSlot(p, i, k1);
+      return j1 < 0 ? own : bondStateSource(p, bondCopyRole(pair1, p.bond_parity), own, j1, pair1);
+    };
     for (int k = 0; k < kMaxBonds; ++k) {
       const int slot = bondSlot(p, i, k);
-      int j;
+      int j, pair;
       if constexpr (Loads::kPrefetch) {
         // Slot k's status and partner arrived a bond ago, slot k + 1's then
         // too: its addresses are known, so the prefetch waits on nothing.
         const int status = status_next;
         j = local_next;
+        pair = pair_next;
         status_next = status_after;
         local_next = local_after;
+        pair_next = pair_after;
         if (k + 2 < kMaxBonds) {
           status_after = p.bond_status[bondSlot(p, i, k + 2)];
           local_after = Loads::at(p.bond_local, bondSlot(p, i, k + 2));
+          pair_after = Loads::at(p.bond_pair, bondSlot(p, i, k + 2));
         }
         if (k + 1 < kMaxBonds && status_next == kBondIntact && local_next >= 0)
-          Loads::prefetchBond(p, bondSlot(p, i, k + 1), local_next);
+          Loads::prefetchBond(p, next_source(k + 1, local_next, pair_next), local_next);
         if (status != kBondIntact) continue;
       } else if constexpr (Loads::kReadAhead) {
         const int status = status_next;
         j = local_next;
+        pair = pair_next;
         if (k + 1 < kMaxBonds) {
           status_next = p.bond_status[bondSlot(p, i, k + 1)];
           local_next = Loads::at(p.bond_local, bondSlot(p, i, k + 1));
-          if constexpr (Loads::kPrefetchState) Loads::prefetchState(p, bondSlot(p, i, k + 1));
+          pair_next = Loads::at(p.bond_pair, bondSlot(p, i, k + 1));
+          if constexpr (Loads::kPrefetchState)
+            Loads::prefetchState(p, next_source(k + 1, local_next, pair_next));
         }
         if (status != kBondIntact) continue;
       } else {
         if (p.bond_status[slot] != kBondIntact) continue;
         j = Loads::at(p.bond_local, slot);
+        pair = Loads::at(p.bond_pair, slot);
       }
       if (j < 0) {
         ++missing;
         continue;
       }
-      const bool i_is_a = gi < Loads::at(p.gid, j);
+      // The pair code holds gid order (ResolveBondPartners): no partner gid load.
+      const bool i_is_a = (pair & kBondPairLower) != 0;
+      const BondCopyRole role = bondCopyRole(pair, p.bond_parity);
       BondState was, st;
       BondForces F;
-      const int failure = stepBond<Loads>(p, s, i_is_a ? i : j, i_is_a ? j : i, slot, was, st, F);
-      storeBond(p, slot, was, st);
+      const int failure = stepBond<Loads>(p, s, i_is_a ? i : j, i_is_a ? j : i,
+                                          bondStateSource(p, role, slot, j, pair), was, st, F);
+      if (role.stores()) storeBond(p, slot, was, st, !role.reads_own);
       if (failure != kFailNone) {
         // Irreversible; counted once, by the lower gid, with its cause.
-        p.bond_status[slot] = kBondBroken;
+        p.bond_status[slot] = role.brokenStatus();
         if (i_is_a) fails = tallyFailure(fails, failure);
         continue;
       }

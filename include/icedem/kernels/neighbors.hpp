@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "icedem/core/hd.hpp"
+#include "icedem/kernels/bond_copies.hpp"
 #include "icedem/particle_view.hpp"
 #include "icedem/physics/bond_state.hpp"
 
@@ -203,15 +204,28 @@ struct UnmapGlobalIds {
   ICEDEM_HD void operator()(int i) const { local_of_gid[gid[i]] = -1; }
 };
 
-/// Refreshes each intact bond's partner index after an exchange.
+/// Refreshes each intact bond's partner index after an exchange, and its
+/// pair code (kernels/bond_copies.hpp): which end has the lower gid and,
+/// for an owned partner, the partner's slot of the bond (the GPU's shared
+/// copies; the CPU, whose pair lists write both copies, skips the search).
 struct ResolveBondPartners {
   ParticleView p;
   const int32_t* local_of_gid;
+  bool find_partner_slots = true;
   ICEDEM_HD void operator()(int i) const {
+    const int64_t gi = p.gid[i];
     for (int s = 0; s < kMaxBonds; ++s) {
       const int slot = bondSlot(p, i, s);
       const int64_t g = p.bond_partner[slot];
-      p.bond_local[slot] = (g >= 0 && p.bond_status[slot] == kBondIntact) ? local_of_gid[g] : -1;
+      const int j = (g >= 0 && p.bond_status[slot] == kBondIntact) ? local_of_gid[g] : -1;
+      p.bond_local[slot] = j;
+      int rs = kBondPairOwnCopy;
+      if (find_partner_slots && j >= 0 && j < p.n_owned)
+        for (int m = 0; m < kMaxBonds; ++m) {
+          const int q = bondSlot(p, j, m);
+          if (p.bond_partner[q] == gi && p.bond_status[q] == kBondIntact) rs = m;
+        }
+      p.bond_pair[slot] = bondPairCode(rs, gi < g);
     }
   }
 };

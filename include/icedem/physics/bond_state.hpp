@@ -10,8 +10,17 @@ namespace icedem {
 
 /// Bond slot status codes.
 /// kBondRemoved: the partner was removed by the clearing of a fed run
-/// (physics.md §10), which is not a failure.
-enum BondStatus : int { kBondEmpty = 0, kBondIntact = 1, kBondBroken = 2, kBondRemoved = 3 };
+/// (physics.md §10), which is not a failure. kBondBreaking: broken in the
+/// GPU's last step, its final state still in the partner's slot only; it
+/// never leaves the device (SettleBondCopies makes it kBondBroken before
+/// the host, a migration or a rebuild sees it: kernels/bond_copies.hpp).
+enum BondStatus : int {
+  kBondEmpty = 0,
+  kBondIntact = 1,
+  kBondBroken = 2,
+  kBondRemoved = 3,
+  kBondBreaking = 4,
+};
 
 /// Why a bond failed (physics.md §5), as the failure laws report it: 0 for
 /// a bond that holds, else the mode (tension or shear) plus the flag
