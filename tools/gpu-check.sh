@@ -72,7 +72,8 @@ steps="${GPU_CHECK_STEPS:-1000}"; [ "$dry" = 1 ] && steps=3
 
 section() { echo; echo "=== [$(( $(date +%s) - start )) s] $* ==="; }
 # GPU_CHECK_PARTS: comma-separated subset of
-#   bandwidth,tests,history,bench,fma,np2,overlap,crush,crushmore,cpu,ncu,sass
+#   bandwidth,tests,knobs,history,bench,fma,np2,overlap,crush,crushmore,cpu,ncu,sass
+#   (knobs: the knob-variant tests of part tests without the whole suite)
 #   (default: all but crushmore)
 parts=",${GPU_CHECK_PARTS:-all},"
 want() { [[ ( "$parts" == *",all,"* && "$1" != crushmore ) || "$parts" == *",$1,"* ]]; }
@@ -145,11 +146,14 @@ fi
 
 fi
 
-if want tests; then
+if want tests || want knobs; then
 # knob_tests NAME WHAT VAR=VALUE...: the CPU-against-GPU tests at 1 rank with
 # the variables set, a force-kernel variant that must give the same bits.
+# Part knobs runs these alone (not the whole suite); GPU_CHECK_KNOB_NAMES
+# ("once once_prefetch3") runs only the ones named.
 knob_tests() {
   local name=$1 what=$2; shift 2
+  [ -z "${GPU_CHECK_KNOB_NAMES:-}" ] || [[ " $GPU_CHECK_KNOB_NAMES " == *" $name "* ]] || return 0
   section "gpu tests, 1 rank, $what ($*)"
   local xs=() kv
   for kv in "$@"; do xs+=(-x "${kv%%=*}"); done
