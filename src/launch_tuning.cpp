@@ -132,10 +132,13 @@ std::vector<ForceShape> candidates() {
   // prefetch (lb4rp1, lb4rp2, b128rp2) ran behind them in three sittings and
   // is not timed (ICEDEM_GPU_FORCE_PREFETCH and tools/gpu-check.sh still
   // run it).
-  // A final "o": the same with each bond's two copies shared as a double
-  // buffer (half the bond-state stores; not yet measured on a GPU).
+  // The shapes with shared bond copies ("lb4rp3o", kernels/bond_copies.hpp)
+  // are not candidates yet: built and tested on the emulated GPU only, they
+  // join the list once gpu_tests_bond_once has passed on a GPU and the
+  // sweep has timed them (ICEDEM_GPU_FORCE_BOND_ONCE and tools/gpu-check.sh
+  // run them).
   for (const char* n : {"lb4", "lb5", "lb4s", "lb5s", "lb6s", "b128", "lb4r", "b128r", "lb4rp3",
-                        "lb4rp4", "b128rp4", "lb4o", "lb4ro", "lb4rp3o", "lb4rp4o", "b128rp4o"}) {
+                        "lb4rp4", "b128rp4"}) {
     ForceShape s;
     parseShapeName(n, s);
     c.push_back(s);

@@ -348,10 +348,9 @@ TEST(LaunchTuning, PrecedenceKnobsThenOffThenCacheThenMeasurement) {
   const std::string cache = (dir / "gpu_tuning.json").string();
   const CacheKey key = someKey();
   int calls = 0;
-  // lb4 lb5 lb4s lb5s lb6s b128 lb4r b128r lb4rp3 lb4rp4 b128rp4, then lb4o lb4ro
-  // lb4rp3o lb4rp4o b128rp4o: lb6s fastest
-  const std::vector<double> lb6s_fastest = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51, 1.33, 1.50,
-                                            1.32, 1.30, 1.48, 1.33, 1.31,  1.29, 1.28, 1.46};
+  // lb4 lb5 lb4s lb5s lb6s b128 lb4r b128r lb4rp3 lb4rp4 b128rp4: lb6s fastest
+  const std::vector<double> lb6s_fastest = {1.34, 1.39, 1.35, 1.45, 1.206, 1.51,
+                                            1.33, 1.50, 1.32, 1.30, 1.48};
   std::vector<double> base = lb6s_fastest;
   const Measure measure = [&](const std::vector<ForceShape>& shapes) {
     ++calls;
