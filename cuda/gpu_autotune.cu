@@ -24,10 +24,10 @@ namespace icedem {
 
 using launch_tuning::ForceShape;
 
-void ParticleSystemGPU::Device::launchForces(const ForceShape& shape, const ParticleView& shared,
+void ParticleSystemGPU::Device::launchForces(const ForceShape& shape, const ParticleView& base,
                                              const StepParams& s, const int32_t* list, int n) {
   // The bond copies shared or not is the view's (kernels/bond_copies.hpp).
-  ParticleView view = shared;
+  ParticleView view = base;
   view.bond_parity = shape.once ? bond_parity : -1;
   if (shape.bounds > 0)
     phys->computeForcesBounded(view, s, shape.bounds, shape.split, shape.readonly, shape.prefetch,

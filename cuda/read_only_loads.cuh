@@ -18,9 +18,10 @@
 /// lines of bond k + 1's partner (position, velocity, spin, gid) and state
 /// (the eight doubles loadBond reads first) to be brought into L1 (kind 1)
 /// or L2 (kind 2). Kinds 3 and 4: bond k + 1's state alone, into L1 or L2:
-/// its addresses need no load, so the loop reads nothing further ahead and
-/// holds no more registers than ReadOnlyLoads (`ptxas -v`: lb4 20 bytes of
-/// spills, as lb4r; kinds 1 and 2 88). A prefetch holds no register and
+/// its addresses need no load, so the loop reads nothing further ahead (for
+/// each kind's registers and spills: tools/force-kernel-registers.sh). With
+/// shared bond copies the state is the slot the bond will read (its own or
+/// its partner's, kernels/bond_copies.hpp). A prefetch holds no register and
 /// returns nothing: the loads that follow read the same values, so the same
 /// bits; what it can change is how long they wait (run 5: the kernel is
 /// latency-bound, half its stalls on global loads). Shapes with the suffix
@@ -63,7 +64,8 @@ struct PrefetchLoads : ReadOnlyLoads {
     (void)a;      // the emulated GPU: nothing to prefetch
 #endif
   }
-  /// What bond slot `slot` (partner local index j) will read first.
+  /// What a bond with partner local index j will read first, its state from
+  /// slot `slot`.
   ICEDEM_HD ICEDEM_INLINE static void prefetchBond(const ParticleView& p, int slot, int j) {
     const void* const lines[] = {
         p.x + j,       p.y + j,     p.z + j,       p.vx + j,      p.vy + j,      p.vz + j,
@@ -71,7 +73,7 @@ struct PrefetchLoads : ReadOnlyLoads {
         p.us_z + slot, p.tn + slot, p.ts_x + slot, p.ts_y + slot, p.ts_z + slot, p.d0 + slot};
     for (const void* a : lines) line(a);
   }
-  /// What bond slot `slot` will read first of its state.
+  /// What a bond will read first of its state, at slot `slot`.
   ICEDEM_HD ICEDEM_INLINE static void prefetchState(const ParticleView& p, int slot) {
     const double* const arrays[] = {p.us_x, p.us_y, p.us_z, p.tn, p.ts_x, p.ts_y, p.ts_z, p.d0};
     for (const double* a : arrays) line(a + slot);

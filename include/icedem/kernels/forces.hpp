@@ -89,19 +89,14 @@ ICEDEM_HD ICEDEM_INLINE void storeBond(const ParticleView& p, int slot, const Bo
   p.ts_x[slot] = b.ts.x;
   p.ts_y[slot] = b.ts.y;
   p.ts_z[slot] = b.ts.z;
-  if (was.d0 > 0.0 && other_slot) {
-    p.damage[slot] = b.damage;
-    p.dmax[slot] = b.dmax;
-    p.d0[slot] = b.d0;
-    p.t0[slot] = b.t0;
-    p.gc[slot] = b.gc;
-  } else if (was.d0 > 0.0) {
+  if (was.d0 > 0.0 && !other_slot) {
     if (b.damage != was.damage) p.damage[slot] = b.damage;
     if (b.dmax != was.dmax) p.dmax[slot] = b.dmax;
     if (b.d0 != was.d0) p.d0[slot] = b.d0;
     if (b.t0 != was.t0) p.t0[slot] = b.t0;
     if (b.gc != was.gc) p.gc[slot] = b.gc;
-  } else if (b.d0 != 0.0 || b.damage != 0.0 || b.dmax != 0.0 || b.t0 != 0.0 || b.gc != 0.0) {
+  } else if (was.d0 > 0.0 || b.d0 != 0.0 || b.damage != 0.0 || b.dmax != 0.0 || b.t0 != 0.0 ||
+             b.gc != 0.0) {
     p.damage[slot] = b.damage;
     p.dmax[slot] = b.dmax;
     p.d0[slot] = b.d0;
